@@ -1,0 +1,171 @@
+//! The traffic alert (eq. 8, as settled in spec §2).
+//!
+//! The paper's eq. 7-8 require the vertical range rate to be negative, so they never alert a
+//! level co-altitude pair (r_z·v_z = 0), the most common encounter. Following the intent, the
+//! vertical test here holds when the pair is already within ZTHR or will be co-altitude within
+//! T_TA.
+
+use serde::{Deserialize, Serialize};
+
+use super::cpa::{HorizontalCpa, horizontal_cpa, modified_tau, time_to_coaltitude};
+use crate::math::{Real, Vec3, horizontal};
+use crate::params::Params;
+
+/// The thresholds of the traffic alert.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AlertThresholds {
+    /// T_TA (s).
+    pub t_ta_s: Real,
+    /// DMOD (m).
+    pub dmod_m: Real,
+    /// ZTHR (m).
+    pub zthr_m: Real,
+}
+
+impl AlertThresholds {
+    /// The thresholds of a parameter set.
+    pub fn from_params(p: &Params) -> Self {
+        Self {
+            t_ta_s: p.t_ta_s,
+            dmod_m: p.dmod_m,
+            zthr_m: p.zthr_m,
+        }
+    }
+}
+
+/// Every detection quantity of one pair at one moment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairGeometry {
+    /// Horizontal closest approach.
+    pub cpa: HorizontalCpa,
+    /// Modified tau (s), `None` when not closing horizontally.
+    pub tau_mod: Option<Real>,
+    /// Time to co-altitude (s), `None` unless closing vertically.
+    pub t_coa: Option<Real>,
+    /// Vertical separation now, r_z (m, signed: p_j − p_i).
+    pub r_z: Real,
+    /// Vertical relative speed v_z (m/s).
+    pub v_z: Real,
+    /// Vertical separation at the horizontal closest approach, r_z + v_z t_cpa (m, signed).
+    pub z_at_cpa: Real,
+    /// Whether the traffic alert holds.
+    pub ta: bool,
+}
+
+impl PairGeometry {
+    /// The detection quantities of a pair with relative position `r = p_j − p_i` and relative
+    /// velocity `v = v_j − v_i`.
+    pub fn new(r: Vec3, v: Vec3, th: &AlertThresholds) -> Self {
+        let r_h = horizontal(r);
+        let v_h = horizontal(v);
+        let cpa = horizontal_cpa(r_h, v_h);
+        let tau_mod = modified_tau(r_h, v_h, th.dmod_m);
+        let t_coa = time_to_coaltitude(r.z, v.z);
+        let z_at_cpa = r.z + v.z * cpa.t_cpa;
+        let horizontal_test = cpa.range < th.dmod_m
+            || (cpa.closing && tau_mod.is_some_and(|t| t < th.t_ta_s) && cpa.d_cpa < th.dmod_m);
+        let vertical_test = r.z.abs() < th.zthr_m || t_coa.is_some_and(|t| t < th.t_ta_s);
+        let ta = horizontal_test && vertical_test && z_at_cpa.abs() < th.zthr_m;
+        Self {
+            cpa,
+            tau_mod,
+            t_coa,
+            r_z: r.z,
+            v_z: v.z,
+            z_at_cpa,
+            ta,
+        }
+    }
+}
+
+/// Whether a pair with relative position `r` and velocity `v` is in traffic alert (eq. 8).
+///
+/// # Examples
+/// ```
+/// use cacn::detect::{AlertThresholds, traffic_alert};
+/// use cacn::math::Vec3;
+/// let th = AlertThresholds { t_ta_s: 50.0, dmod_m: 35.0, zthr_m: 35.0 };
+/// // Head-on and level, 980 m apart at 20 m/s closure: τ_mod = 48.94 s < 50 s.
+/// assert!(traffic_alert(Vec3::new(-980.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &th));
+/// // The same 1100 m apart: τ_mod = 54.97 s.
+/// assert!(!traffic_alert(Vec3::new(-1100.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &th));
+/// ```
+pub fn traffic_alert(r: Vec3, v: Vec3, th: &AlertThresholds) -> bool {
+    PairGeometry::new(r, v, th).ta
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TH: AlertThresholds = AlertThresholds {
+        t_ta_s: 50.0,
+        dmod_m: 35.0,
+        zthr_m: 35.0,
+    };
+
+    #[test]
+    fn level_coaltitude_head_on_alerts_inside_t_ta() {
+        // τ_mod(35 m) at 1000 m and 20 m/s is 49.93875 s < 50 s.
+        let g = PairGeometry::new(Vec3::new(-1000.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH);
+        assert!(g.ta);
+        assert_eq!(g.t_coa, None);
+        assert_eq!(g.z_at_cpa, 0.0);
+    }
+
+    #[test]
+    fn head_on_outside_t_ta_does_not_alert() {
+        assert!(!traffic_alert(Vec3::new(-1010.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+    }
+
+    #[test]
+    fn horizontal_miss_beyond_dmod_does_not_alert() {
+        assert!(!traffic_alert(Vec3::new(-500.0, 36.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+        assert!(traffic_alert(Vec3::new(-500.0, 34.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+    }
+
+    #[test]
+    fn vertical_separation_at_cpa_decides() {
+        // 40 m apart vertically and level: no alert; 30 m: alert.
+        assert!(!traffic_alert(Vec3::new(-500.0, 0.0, 40.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+        assert!(traffic_alert(Vec3::new(-500.0, 0.0, 30.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+    }
+
+    #[test]
+    fn climbing_through_another_level_alerts() {
+        // 100 m below, climbing at 4 m/s: co-altitude in 25 s, the CPA also at 25 s.
+        let g = PairGeometry::new(Vec3::new(-500.0, 0.0, 100.0), Vec3::new(20.0, 0.0, -4.0), &TH);
+        assert_eq!(g.t_coa, Some(25.0));
+        assert!(g.z_at_cpa.abs() < 1e-9);
+        assert!(g.ta);
+    }
+
+    #[test]
+    fn zero_relative_velocity_alerts_only_inside() {
+        assert!(!traffic_alert(Vec3::new(100.0, 0.0, 0.0), Vec3::ZERO, &TH));
+        assert!(traffic_alert(Vec3::new(20.0, 0.0, 10.0), Vec3::ZERO, &TH));
+    }
+
+    #[test]
+    fn diverging_pair_outside_dmod_does_not_alert() {
+        assert!(!traffic_alert(Vec3::new(100.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+    }
+
+    #[test]
+    fn already_inside_separation_alerts_even_when_diverging() {
+        assert!(traffic_alert(Vec3::new(20.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+    }
+
+    #[test]
+    fn coincident_positions_alert() {
+        assert!(traffic_alert(Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0), &TH));
+        assert!(traffic_alert(Vec3::ZERO, Vec3::ZERO, &TH));
+    }
+
+    #[test]
+    fn exactly_head_on_has_zero_miss() {
+        let g = PairGeometry::new(Vec3::new(0.0, 800.0, 0.0), Vec3::new(0.0, -20.0, 0.0), &TH);
+        assert_eq!(g.cpa.d_cpa, 0.0);
+        assert!(g.ta);
+    }
+}

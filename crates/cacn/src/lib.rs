@@ -1,0 +1,22 @@
+//! # cacn: cooperative multi-UAV collision avoidance based on a complex network
+//!
+//! An implementation of the CACN method: UAVs in 3D flight ([`motion`]), TCAS-like traffic
+//! alerts ([`detect`]), the threat network of the airspace ([`network`]), the choice of one key
+//! UAV per collision space ([`select`]) and of its sense, climb or descend ([`sense`]), and the
+//! resolution loop of the paper's Algorithm 1 ([`resolve`], [`sim`]), with the paper's metrics
+//! ([`metrics`]). `shared/design/spec.md` settles what the paper leaves ambiguous; the paper's
+//! equation numbers mark where each formula is implemented.
+
+pub mod detect;
+pub mod math;
+pub mod motion;
+pub mod network;
+pub mod params;
+pub mod scenario;
+pub mod select;
+pub mod sense;
+
+pub use params::Params;
+pub use scenario::{Scenario, UavSpec};
+pub mod metrics;
+pub mod sim;

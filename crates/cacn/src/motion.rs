@@ -1,0 +1,329 @@
+//! UAV motion (eq. 1-3, 19): constant speed, heading and pitch; the pitch bound and the
+//! pitch-rate limit; straight routes from start to goal; a floor and a ceiling.
+//!
+//! Resolution only ever changes a UAV's pitch (a flight-level change, spec §1): heading and
+//! speed magnitude stay, so the horizontal speed `v cos φ` drops while climbing or descending,
+//! which is where the extra flight time of the paper's Fig. 7 comes from.
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::{Real, Vec3, horizontal};
+use crate::params::Params;
+use crate::sense::Sense;
+
+/// What a UAV is doing, as written in the `mode` column of `trajectories.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// Flying its straight route.
+    Cruise,
+    /// Flying a resolution command: toward (or holding) a target altitude.
+    Avoid,
+    /// Going back to the route's altitude after a resolution.
+    Return,
+    /// Reached its goal; out of the airspace.
+    Arrived,
+}
+
+impl Mode {
+    /// The name used in output files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::Cruise => "cruise",
+            Mode::Avoid => "avoid",
+            Mode::Return => "return",
+            Mode::Arrived => "arrived",
+        }
+    }
+}
+
+/// A vertical resolution command: change flight level to `target_z` at most at `rate_mps`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerticalCommand {
+    /// Climb or descend.
+    pub sense: Sense,
+    /// The target altitude z* (m).
+    pub target_z: Real,
+    /// The largest vertical speed used to reach it, and later to return (m/s, positive).
+    pub rate_mps: Real,
+    /// Index of the intruder the command was computed against (the most urgent one).
+    pub intruder: Option<usize>,
+    /// Time the command was issued (s).
+    pub issued_at: Real,
+}
+
+/// The kinematic state of one UAV and its route.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Uav {
+    /// Position (m).
+    pub pos: Vec3,
+    /// Speed magnitude |v| (m/s), constant.
+    pub speed: Real,
+    /// Heading θ (rad), counter-clockwise from +x (east).
+    pub heading: Real,
+    /// Pitch φ (rad), positive up.
+    pub pitch: Real,
+    /// Route start (m).
+    pub start: Vec3,
+    /// Route goal (m).
+    pub goal: Vec3,
+    /// What it is doing.
+    pub mode: Mode,
+    /// The resolution command in force (in `Avoid` and `Return`).
+    pub command: Option<VerticalCommand>,
+    /// Time of arrival at the goal (s).
+    pub arrived_at: Option<Real>,
+    /// Distance flown so far (m).
+    pub path_length: Real,
+}
+
+impl Uav {
+    /// A UAV at the start of its route, heading and pitched toward its goal (eq. 1), the
+    /// pitch clamped to the bound (eq. 2).
+    pub fn new(start: Vec3, goal: Vec3, speed: Real, params: &Params) -> Self {
+        let d = goal - start;
+        let heading = d.y.atan2(d.x);
+        let pitch = d
+            .z
+            .atan2(horizontal(d).length())
+            .clamp(-params.pitch_max_rad, params.pitch_max_rad);
+        Self {
+            pos: start,
+            speed,
+            heading,
+            pitch,
+            start,
+            goal,
+            mode: Mode::Cruise,
+            command: None,
+            arrived_at: None,
+            path_length: 0.0,
+        }
+    }
+
+    /// Velocity from speed, heading and pitch (eq. 1); zero once arrived.
+    pub fn velocity(&self) -> Vec3 {
+        if self.mode == Mode::Arrived {
+            return Vec3::ZERO;
+        }
+        velocity_of(self.speed, self.heading, self.pitch)
+    }
+
+    /// Whether the UAV is still in the airspace.
+    pub fn is_active(&self) -> bool {
+        self.mode != Mode::Arrived
+    }
+
+    /// Length of the straight route (m).
+    pub fn route_length(&self) -> Real {
+        (self.goal - self.start).length()
+    }
+
+    /// The route's altitude at the along-track position of `p`: the straight line from start
+    /// to goal, parametrised by horizontal progress.
+    pub fn route_altitude_at(&self, p: Vec3) -> Real {
+        let d = horizontal(self.goal - self.start);
+        let len2 = d.length_squared();
+        if len2 <= 0.0 {
+            return self.goal.z;
+        }
+        let f = (horizontal(p - self.start).dot(d) / len2).clamp(0.0, 1.0);
+        self.start.z + f * (self.goal.z - self.start.z)
+    }
+
+    /// Sets heading and pitch for the coming step from the mode (nominal guidance, the
+    /// command, or the return), within the pitch bound, the pitch-rate limit, the floor and the
+    /// ceiling. Switches `Return` to `Cruise` once the route's altitude is regained.
+    pub fn plan_step(&mut self, params: &Params) {
+        if self.mode == Mode::Arrived {
+            return;
+        }
+        let to_goal = self.goal - self.pos;
+        let dist_h = horizontal(to_goal).length();
+        if dist_h > 1e-9 {
+            self.heading = to_goal.y.atan2(to_goal.x);
+        }
+        let dt = params.step_s;
+        let desired_vz = match (self.mode, self.command) {
+            (Mode::Avoid, Some(cmd)) => approach_rate(cmd.target_z - self.pos.z, cmd.rate_mps, dt),
+            (Mode::Return, Some(cmd)) => {
+                let err = self.route_altitude_at(self.pos) - self.pos.z;
+                if err.abs() < 1e-6 {
+                    self.mode = Mode::Cruise;
+                    self.command = None;
+                    self.nominal_vz(to_goal, dist_h)
+                } else {
+                    self.route_slope_vz() + approach_rate(err, cmd.rate_mps, dt)
+                }
+            }
+            _ => self.nominal_vz(to_goal, dist_h),
+        };
+        let pitch = self.pitch_for(desired_vz, params);
+        self.pitch = pitch;
+    }
+
+    /// The pitch that yields vertical speed `vz` (eq. 1 inverted), bounded by eq. 2, by the
+    /// pitch-rate limit of eq. 19 and by the floor and ceiling.
+    pub fn pitch_for(&self, vz: Real, params: &Params) -> Real {
+        let max = params.pitch_max_rad;
+        let mut pitch = (vz / self.speed).clamp(-1.0, 1.0).asin().clamp(-max, max);
+        let dp = params.pitch_step_max();
+        pitch = pitch.clamp(self.pitch - dp, self.pitch + dp);
+        // Floor and ceiling take precedence over the rate limit: never leave the band.
+        let dt = params.step_s;
+        let z_next = self.pos.z + self.speed * pitch.sin() * dt;
+        if z_next < params.min_altitude_m {
+            let vz_max_down = (params.min_altitude_m - self.pos.z) / dt;
+            pitch = (vz_max_down / self.speed).clamp(-1.0, 1.0).asin().clamp(-max, max);
+        } else if z_next > params.max_altitude_m {
+            let vz_max_up = (params.max_altitude_m - self.pos.z) / dt;
+            pitch = (vz_max_up / self.speed).clamp(-1.0, 1.0).asin().clamp(-max, max);
+        }
+        pitch
+    }
+
+    /// Nominal guidance: straight at the goal in 3D.
+    fn nominal_vz(&self, to_goal: Vec3, dist_h: Real) -> Real {
+        let pitch = to_goal.z.atan2(dist_h);
+        self.speed * pitch.sin()
+    }
+
+    /// Vertical speed that keeps to the route's slope at the current horizontal speed.
+    fn route_slope_vz(&self) -> Real {
+        let d = self.goal - self.start;
+        let len_h = horizontal(d).length();
+        if len_h <= 0.0 {
+            return 0.0;
+        }
+        self.speed * self.pitch.cos() * d.z / len_h
+    }
+
+    /// Advances one step of `dt` seconds at the planned velocity (eq. 1, 19); marks arrival
+    /// when the goal is within one step, with the exact arrival time.
+    pub fn advance(&mut self, t: Real, params: &Params) {
+        if self.mode == Mode::Arrived {
+            return;
+        }
+        let dt = params.step_s;
+        let remaining = (self.goal - self.pos).length();
+        if remaining <= self.speed * dt {
+            self.path_length += remaining;
+            self.pos = self.goal;
+            self.arrived_at = Some(t + remaining / self.speed);
+            self.mode = Mode::Arrived;
+            self.command = None;
+            return;
+        }
+        let step = self.velocity() * dt;
+        self.pos += step;
+        self.pos.z = self.pos.z.clamp(params.min_altitude_m, params.max_altitude_m);
+        self.path_length += step.length();
+    }
+}
+
+/// Velocity from speed, heading and pitch (eq. 1).
+pub fn velocity_of(speed: Real, heading: Real, pitch: Real) -> Vec3 {
+    let (sp, cp) = pitch.sin_cos();
+    let (sh, ch) = heading.sin_cos();
+    Vec3::new(speed * cp * ch, speed * cp * sh, speed * sp)
+}
+
+/// The vertical speed that closes an altitude error `err` at most at `rate` and lands on the
+/// target exactly instead of overshooting it within the step.
+fn approach_rate(err: Real, rate: Real, dt: Real) -> Real {
+    err.signum() * (err.abs() / dt).min(rate)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> Params {
+        Params::default()
+    }
+
+    #[test]
+    fn level_route_keeps_altitude_and_arrives_on_time() {
+        let p = params();
+        let mut u = Uav::new(Vec3::new(0.0, 0.0, 100.0), Vec3::new(1000.0, 0.0, 100.0), 10.0, &p);
+        let mut t = 0.0;
+        while u.is_active() {
+            u.plan_step(&p);
+            u.advance(t, &p);
+            t += p.step_s;
+            assert!((u.pos.z - 100.0).abs() < 1e-9);
+        }
+        assert!((u.arrived_at.unwrap() - 100.0).abs() < 1e-9);
+        assert!((u.path_length - 1000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn pitch_rate_limit_is_respected() {
+        let p = Params {
+            pitch_rate_max_rad_s: 0.1,
+            ..params()
+        };
+        let mut u = Uav::new(Vec3::new(0.0, 0.0, 100.0), Vec3::new(5000.0, 0.0, 100.0), 10.0, &p);
+        u.mode = Mode::Avoid;
+        u.command = Some(VerticalCommand {
+            sense: Sense::Climb,
+            target_z: 300.0,
+            rate_mps: 10.0,
+            intruder: None,
+            issued_at: 0.0,
+        });
+        let mut prev = u.pitch;
+        for _ in 0..20 {
+            u.plan_step(&p);
+            assert!((u.pitch - prev).abs() <= 0.1 + 1e-12);
+            assert!(u.pitch <= p.pitch_max_rad + 1e-12);
+            prev = u.pitch;
+            u.advance(0.0, &p);
+        }
+    }
+
+    #[test]
+    fn a_descent_never_goes_below_the_floor() {
+        let p = Params {
+            min_altitude_m: 90.0,
+            ..params()
+        };
+        let mut u = Uav::new(Vec3::new(0.0, 0.0, 100.0), Vec3::new(5000.0, 0.0, 100.0), 10.0, &p);
+        u.mode = Mode::Avoid;
+        u.command = Some(VerticalCommand {
+            sense: Sense::Descend,
+            target_z: 0.0,
+            rate_mps: 7.0,
+            intruder: None,
+            issued_at: 0.0,
+        });
+        for _ in 0..10 {
+            u.plan_step(&p);
+            u.advance(0.0, &p);
+            assert!(u.pos.z >= 90.0 - 1e-9, "z = {}", u.pos.z);
+        }
+        assert!((u.pos.z - 90.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn return_regains_the_route_altitude_then_cruises() {
+        let p = params();
+        let mut u = Uav::new(Vec3::new(0.0, 0.0, 100.0), Vec3::new(5000.0, 0.0, 100.0), 10.0, &p);
+        u.pos.z = 60.0;
+        u.mode = Mode::Return;
+        u.command = Some(VerticalCommand {
+            sense: Sense::Descend,
+            target_z: 60.0,
+            rate_mps: 1.0,
+            intruder: None,
+            issued_at: 0.0,
+        });
+        for _ in 0..60 {
+            u.plan_step(&p);
+            u.advance(0.0, &p);
+        }
+        u.plan_step(&p);
+        assert_eq!(u.mode, Mode::Cruise);
+        assert!((u.pos.z - 100.0).abs() < 1e-6);
+    }
+}

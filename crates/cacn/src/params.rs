@@ -1,0 +1,122 @@
+//! Simulation and algorithm parameters: every constant of the paper, with the defaults of
+//! `shared/design/spec.md`. Each is a key of a scenario file's `[params]` table.
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::Real;
+
+/// Weights of the three terms of the sense-selection objective (eq. 18).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SenseWeights {
+    /// w1: intruders lying in the chosen direction (eq. 15).
+    pub intruders: Real,
+    /// w2: remaining threat per active node, the network's robustness (eq. 16).
+    pub robustness: Real,
+    /// w3: connected components per active node (eq. 17).
+    pub components: Real,
+}
+
+impl Default for SenseWeights {
+    fn default() -> Self {
+        Self {
+            intruders: 1.0 / 3.0,
+            robustness: 1.0 / 3.0,
+            components: 1.0 / 3.0,
+        }
+    }
+}
+
+/// The rule that decides which pairs are joined in the threat network.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EdgeRule {
+    /// Spec §3: closing horizontally, not safely apart vertically, within the look-ahead.
+    #[default]
+    Lookahead,
+    /// Eq. 9 as printed: horizontal and vertical range rates both negative, no range limit.
+    /// It never joins a level co-altitude pair; kept for ablation only.
+    LiteralEq9,
+}
+
+/// Every tunable constant of a run. Units are SI; angles in radians.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Simulation step Δt (s).
+    pub step_s: Real,
+    /// Separation S (m): a 3D distance below it is a loss of separation.
+    pub separation_m: Real,
+    /// Default cruise speed |v| of every UAV (m/s).
+    pub speed_mps: Real,
+    /// Traffic-alert time threshold T_TA (s), eq. 8.
+    pub t_ta_s: Real,
+    /// Horizontal distance modification DMOD (m) of TCAS's modified tau.
+    pub dmod_m: Real,
+    /// Vertical threshold ZTHR (m).
+    pub zthr_m: Real,
+    /// Pitch bound φ_max (rad), eq. 2.
+    pub pitch_max_rad: Real,
+    /// Pitch-rate limit Δφ_max (rad/s), eq. 19.
+    pub pitch_rate_max_rad_s: Real,
+    /// The floor that no manoeuvre goes below (m).
+    pub min_altitude_m: Real,
+    /// The ceiling that no manoeuvre goes above (m).
+    pub max_altitude_m: Real,
+    /// The simulation stops at this time even if some UAV has not arrived (s).
+    pub max_time_s: Real,
+    /// Seed of everything random in a run (the `random` key-node selector).
+    pub seed: u64,
+    /// Look-ahead T_net of the threat network (s); `None` means T_TA.
+    pub t_net_s: Option<Real>,
+    /// Vertical margin m of the manoeuvre target: the target clears an intruder by m·S.
+    pub margin: Real,
+    /// Weights of the sense-selection objective.
+    pub sense_weights: SenseWeights,
+    /// Radius ρ of the residual-threat area around a key node (m); `None` means v·T_TA.
+    pub rtf_radius_m: Option<Real>,
+    /// Which pairs become edges of the threat network.
+    pub edge_rule: EdgeRule,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            step_s: 1.0,
+            separation_m: 35.0,
+            speed_mps: 10.0,
+            t_ta_s: 50.0,
+            dmod_m: 35.0,
+            zthr_m: 35.0,
+            pitch_max_rad: 0.785,
+            pitch_rate_max_rad_s: 0.785,
+            min_altitude_m: 0.0,
+            max_altitude_m: 10_000.0,
+            max_time_s: 3600.0,
+            seed: 1,
+            t_net_s: None,
+            margin: 1.1,
+            sense_weights: SenseWeights::default(),
+            rtf_radius_m: None,
+            edge_rule: EdgeRule::default(),
+        }
+    }
+}
+
+impl Params {
+    /// The network look-ahead T_net (s).
+    pub fn t_net(&self) -> Real {
+        self.t_net_s.unwrap_or(self.t_ta_s)
+    }
+
+    /// The residual-threat radius ρ (m).
+    pub fn rtf_radius(&self) -> Real {
+        self.rtf_radius_m
+            .unwrap_or(self.speed_mps * self.t_ta_s)
+    }
+
+    /// The largest pitch change allowed in one step (rad).
+    pub fn pitch_step_max(&self) -> Real {
+        self.pitch_rate_max_rad_s * self.step_s
+    }
+}

@@ -1,0 +1,256 @@
+//! Node-contraction importance (eq. 13-14; Tan, Wu and Deng, ref. 38 of the paper).
+//!
+//! Contracting node u_i merges it with its k_i neighbours into one node: the edges inside the
+//! merged set vanish and parallel edges collapse. The cohesion of a graph is
+//! ∂[G] = 1/(n·l(G)), with l the mean hop distance (a single node has ∂ = 1), and the
+//! importance of u_i is IM(u_i) = 1 − ∂[G]/∂[G*u_i] = 1 − (n − k_i)·l(G*u_i) / (n·l(G)).
+
+use super::super::network::Graph;
+use crate::math::Real;
+
+/// Distances in the graph contracted at `i`, derived from the distances `d` of the original
+/// graph by the paper's O(n²) update rule, stated correctly (spec §4).
+///
+/// For p, q outside the closed neighbourhood N[i]: d'_pq = min(d_pq, d_pi + d_iq − 2), since a
+/// path through the merged node enters it at a neighbour of i (d_pi − 1 hops) and leaves from
+/// another (d_iq − 1 hops). From the merged node to q: d' = d_iq − 1. The paper's rule
+/// ("d' = d − 1 when i lies on a shortest path") is that of contracting a single edge and
+/// undercounts the shortcut of a full contraction.
+///
+/// Returns the sum of d' over unordered pairs of the contracted graph and its node count.
+/// `d` must be the hop distances of a connected graph.
+fn contracted_distance_sum(g: &Graph, d: &[Vec<usize>], i: usize) -> (u64, usize) {
+    let n = g.node_count();
+    let mut in_closed = vec![false; n];
+    in_closed[i] = true;
+    for &(b, _) in g.neighbors(i) {
+        in_closed[b] = true;
+    }
+    let outside: Vec<usize> = (0..n).filter(|&p| !in_closed[p]).collect();
+    let mut sum: u64 = outside.iter().map(|&q| (d[i][q] - 1) as u64).sum();
+    for (a, &p) in outside.iter().enumerate() {
+        let dpi = d[p][i];
+        for &q in &outside[a + 1..] {
+            let via = dpi + d[i][q] - 2;
+            sum += d[p][q].min(via) as u64;
+        }
+    }
+    (sum, outside.len() + 1)
+}
+
+/// Mean hop distance over unordered pairs of `n` nodes whose distances sum to `sum`.
+fn mean_distance(sum: u64, n: usize) -> Real {
+    let pairs = (n * (n - 1) / 2) as Real;
+    sum as Real / pairs
+}
+
+/// The node-contraction importance IM of every node of a connected graph (eq. 14, unweighted
+/// cohesion as settled in spec §4).
+///
+/// # Arguments
+/// * `g` - a connected graph (a collision space).
+///
+/// # Returns
+/// IM(u_i) for each node, in (0, 1); 0 for the single node of a one-node graph.
+///
+/// # Complexity
+/// O(n·(n + m)) for the distances, then O(n²) per node by the update rule: O(n³) time,
+/// O(n²) space, against O(n⁴) for recomputing every contracted graph.
+///
+/// # Examples
+/// ```
+/// use cacn::network::Graph;
+/// use cacn::select::contraction_importance;
+/// // A star: contracting the hub collapses the whole graph.
+/// let g = Graph::from_edges(4, &[(0, 1, 1.0), (0, 2, 1.0), (0, 3, 1.0)]);
+/// let im = contraction_importance(&g);
+/// assert!(im[0] > im[1]);
+/// ```
+pub fn contraction_importance(g: &Graph) -> Vec<Real> {
+    let n = g.node_count();
+    if n < 2 {
+        return vec![0.0; n];
+    }
+    let d = g.hop_distances();
+    let total: u64 = (0..n)
+        .flat_map(|p| (p + 1..n).map(move |q| (p, q)))
+        .map(|(p, q)| d[p][q] as u64)
+        .sum();
+    let l = mean_distance(total, n);
+    (0..n)
+        .map(|i| {
+            let (sum, n_c) = contracted_distance_sum(g, &d, i);
+            if n_c == 1 {
+                // ∂[G*u] = 1 for a single node.
+                1.0 - 1.0 / (n as Real * l)
+            } else {
+                1.0 - (n_c as Real * mean_distance(sum, n_c)) / (n as Real * l)
+            }
+        })
+        .collect()
+}
+
+/// The paper's literal weighted variant (eq. 13-14): cohesion ∂[G] = W/(n·l(G)) with W the
+/// sum of edge weights, and after contraction W' the weights left among the nodes outside
+/// N[u_i] ("the calculation of the threat matrix W_i only requires the deletion of the nodes
+/// around the current node").
+///
+/// Kept for ablation only (`contraction-weighted`): taken literally, contracting a heavily
+/// threatened node removes its heavy edges, lowers ∂[G*u] and so lowers IM, which penalises
+/// the most threatened nodes, the opposite of the paper's intent. Contracting the whole graph
+/// into one node gives IM = 1; a contraction that leaves no weight (W' = 0, the formula's
+/// 0 in the denominator) gives IM = −∞, ranking the node last.
+///
+/// # Complexity
+/// O(n³) time, O(n²) space.
+pub fn weighted_contraction_importance(g: &Graph) -> Vec<Real> {
+    let n = g.node_count();
+    if n < 2 {
+        return vec![0.0; n];
+    }
+    let d = g.hop_distances();
+    let total: u64 = (0..n)
+        .flat_map(|p| (p + 1..n).map(move |q| (p, q)))
+        .map(|(p, q)| d[p][q] as u64)
+        .sum();
+    let l = mean_distance(total, n);
+    let w_total: Real = g.edges().map(|(_, _, w)| w).sum();
+    let cohesion = w_total / (n as Real * l);
+    (0..n)
+        .map(|i| {
+            let (sum, n_c) = contracted_distance_sum(g, &d, i);
+            if n_c == 1 {
+                return 1.0;
+            }
+            let mut in_closed = vec![false; n];
+            in_closed[i] = true;
+            for &(b, _) in g.neighbors(i) {
+                in_closed[b] = true;
+            }
+            let w_left: Real = g
+                .edges()
+                .filter(|&(a, b, _)| !in_closed[a] && !in_closed[b])
+                .map(|(_, _, w)| w)
+                .sum();
+            if w_left <= 0.0 {
+                return Real::NEG_INFINITY;
+            }
+            let cohesion_c = w_left / (n_c as Real * mean_distance(sum, n_c));
+            1.0 - cohesion / cohesion_c
+        })
+        .collect()
+}
+
+/// IM of every node by building each contracted graph and recomputing its distances by
+/// breadth-first search: the O(n⁴) reference that the update rule is tested against.
+pub fn contraction_importance_bruteforce(g: &Graph) -> Vec<Real> {
+    let n = g.node_count();
+    if n < 2 {
+        return vec![0.0; n];
+    }
+    let d = g.hop_distances();
+    let total: u64 = (0..n)
+        .flat_map(|p| (p + 1..n).map(move |q| (p, q)))
+        .map(|(p, q)| d[p][q] as u64)
+        .sum();
+    let l = mean_distance(total, n);
+    (0..n)
+        .map(|i| {
+            let (h, n_c) = contract(g, i);
+            if n_c == 1 {
+                return 1.0 - 1.0 / (n as Real * l);
+            }
+            let dh = h.hop_distances();
+            let sum: u64 = (0..n_c)
+                .flat_map(|p| (p + 1..n_c).map(move |q| (p, q)))
+                .map(|(p, q)| dh[p][q] as u64)
+                .sum();
+            1.0 - (n_c as Real * mean_distance(sum, n_c)) / (n as Real * l)
+        })
+        .collect()
+}
+
+/// The graph G*u_i: node 0 is the merged N[i], the others follow in their original order.
+pub fn contract(g: &Graph, i: usize) -> (Graph, usize) {
+    let n = g.node_count();
+    let mut map = vec![0usize; n];
+    let mut next = 1;
+    let merged: Vec<bool> = (0..n)
+        .map(|p| p == i || g.neighbors(i).iter().any(|&(b, _)| b == p))
+        .collect();
+    for p in 0..n {
+        if !merged[p] {
+            map[p] = next;
+            next += 1;
+        }
+    }
+    let mut h = Graph::with_nodes(next);
+    for (a, b, w) in g.edges() {
+        h.add_edge(map[a], map[b], w);
+    }
+    (h, next)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ten-node test vector of spec §4 (1-based labels).
+    fn ten_node() -> Graph {
+        let e = [(1, 3), (2, 3), (3, 4), (4, 5), (4, 7), (5, 6), (6, 7), (7, 8), (8, 9), (8, 10)];
+        let edges: Vec<_> = e.iter().map(|&(a, b)| (a - 1, b - 1, 1.0)).collect();
+        Graph::from_edges(10, &edges)
+    }
+
+    #[test]
+    fn ten_node_test_vector() {
+        let g = ten_node();
+        let d = g.hop_distances();
+        let total: usize = (0..10).flat_map(|p| (p + 1..10).map(move |q| (p, q))).map(|(p, q)| d[p][q]).sum();
+        assert_eq!(total, 119); // over 45 unordered pairs: l(G) = 119/45
+        let im = contraction_importance(&g);
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-6;
+        assert!(close(im[3], 8.0 / 17.0) && close(im[6], 8.0 / 17.0));
+        assert!(close(im[2], 0.445378) && close(im[7], 0.445378));
+        assert!(close(im[4], 0.200480) && close(im[5], 0.200480));
+        for k in [0, 1, 8, 9] {
+            assert!(close(im[k], 0.149160), "IM({}) = {}", k + 1, im[k]);
+        }
+    }
+
+    #[test]
+    fn complete_graph_gives_one_minus_one_over_n() {
+        for n in 2..8 {
+            let mut g = Graph::with_nodes(n);
+            for a in 0..n {
+                for b in a + 1..n {
+                    g.add_edge(a, b, 1.0);
+                }
+            }
+            for im in contraction_importance(&g) {
+                assert!((im - (1.0 - 1.0 / n as f64)).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn update_rule_matches_bruteforce_on_ten_node() {
+        let g = ten_node();
+        let a = contraction_importance(&g);
+        let b = contraction_importance_bruteforce(&g);
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn literal_weighted_variant_penalises_the_heavy_node() {
+        // A path 0-1-2-3 where the edge 1-2 is heavy: unweighted, 1 and 2 are most important;
+        // literally weighted, contracting 1 or 2 deletes the heavy edge and ranks them low.
+        let g = Graph::from_edges(4, &[(0, 1, 0.01), (1, 2, 1.0), (2, 3, 0.01)]);
+        let plain = contraction_importance(&g);
+        let weighted = weighted_contraction_importance(&g);
+        assert!(plain[1] > plain[0]);
+        assert!(weighted[1] < weighted[0]);
+    }
+}

@@ -1,0 +1,5 @@
+//! The simulation: the resolution loop of Algorithm 1 over time (spec §7).
+
+mod record;
+
+pub use record::{Event, EventKind, NetworkSnapshot, RunResult, TrajectoryRow};
