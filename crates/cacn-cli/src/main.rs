@@ -1,1 +1,52 @@
-fn main() {}
+//! `cacn`: the command line over the `cacn` library. Arguments are parsed here once, turned into
+//! library calls, and every error is mapped to its exit code.
+
+mod cmd;
+mod error;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use error::CliError;
+
+/// Cooperative multi-UAV collision avoidance based on a complex network.
+#[derive(Parser, Debug)]
+#[command(name = "cacn", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run the built-in nine-UAV case study of the paper (section 4.1).
+    Demo(cmd::demo::Args),
+    /// Run a scenario file.
+    Run(cmd::run::Args),
+    /// Check a scenario file and print what it holds.
+    Validate(cmd::validate::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout with exit 0; usage errors exit 2.
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result: Result<(), CliError> = match cli.command {
+        Command::Demo(a) => cmd::demo::run(a),
+        Command::Run(a) => cmd::run::run(a),
+        Command::Validate(a) => cmd::validate::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("cacn: {e}");
+            ExitCode::from(e.code as u8)
+        }
+    }
+}

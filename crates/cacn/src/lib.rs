@@ -7,11 +7,14 @@
 //! ([`metrics`]). `shared/design/spec.md` settles what the paper leaves ambiguous; the paper's
 //! equation numbers mark where each formula is implemented.
 
+pub mod case_study;
 pub mod detect;
 pub mod math;
 pub mod motion;
 pub mod network;
+pub mod output;
 pub mod params;
+pub mod resolve;
 pub mod scenario;
 pub mod select;
 pub mod sense;

@@ -66,3 +66,227 @@ pub struct Summary {
     /// Of which key-node and sense selection and commands (s).
     pub resolve_s: Real,
 }
+
+use std::collections::BTreeMap;
+
+use crate::detect::{closest_approach_within, interval_within};
+use crate::math::{Vec3, horizontal};
+
+/// One contiguous episode of a pair (a loss of separation or a cylinder violation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Episode {
+    /// The pair (i, j), i < j.
+    pub pair: (usize, usize),
+    /// When it began (s).
+    pub start: Real,
+    /// How long it lasted (s).
+    pub duration: Real,
+    /// The smallest 3D distance during it (m).
+    pub min_distance: Real,
+}
+
+/// Tracks open episodes per pair and closes them when a step passes without one.
+#[derive(Debug, Clone, Default)]
+struct EpisodeTracker {
+    open: BTreeMap<(usize, usize), (Episode, bool)>,
+    closed: Vec<Episode>,
+}
+
+impl EpisodeTracker {
+    /// Records that `pair` was inside during [t + a, t + b] of this step.
+    fn inside(&mut self, pair: (usize, usize), t: Real, a: Real, b: Real, d_min: Real) {
+        let e = self.open.entry(pair).or_insert((
+            Episode {
+                pair,
+                start: t + a,
+                duration: 0.0,
+                min_distance: d_min,
+            },
+            true,
+        ));
+        e.0.duration += b - a;
+        e.0.min_distance = e.0.min_distance.min(d_min);
+        e.1 = true;
+    }
+
+    /// Ends the step: episodes not touched in it, or that ended before its end, close.
+    fn end_step(&mut self, still_open: impl Fn(&(usize, usize)) -> bool) {
+        let keys: Vec<_> = self.open.keys().copied().collect();
+        for k in keys {
+            let (ep, touched) = self.open[&k];
+            if touched && still_open(&k) {
+                self.open.get_mut(&k).expect("key exists").1 = false;
+            } else {
+                self.open.remove(&k);
+                self.closed.push(ep);
+            }
+        }
+    }
+
+    fn finish(mut self) -> Vec<Episode> {
+        self.closed.extend(self.open.into_values().map(|(e, _)| e));
+        self.closed.sort_by(|a, b| a.start.total_cmp(&b.start).then(a.pair.cmp(&b.pair)));
+        self.closed
+    }
+}
+
+/// Accumulates separation metrics step by step, exactly between samples (spec §8).
+#[derive(Debug, Clone)]
+pub struct SeparationMonitor {
+    separation: Real,
+    min: Option<(Real, (usize, usize), Real)>,
+    los: EpisodeTracker,
+    cylinder: EpisodeTracker,
+}
+
+/// The separation metrics of a finished run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeparationReport {
+    /// Smallest distance, its pair and time.
+    pub min: Option<(Real, (usize, usize), Real)>,
+    /// Loss-of-separation episodes in time order.
+    pub los: Vec<Episode>,
+    /// Cylinder-violation episodes in time order.
+    pub cylinder: Vec<Episode>,
+}
+
+impl SeparationMonitor {
+    /// A monitor for separation S (m).
+    pub fn new(separation: Real) -> Self {
+        Self {
+            separation,
+            min: None,
+            los: EpisodeTracker::default(),
+            cylinder: EpisodeTracker::default(),
+        }
+    }
+
+    /// Records one step from time `t` of length `dt`: UAV i moved from `from[i]` to `to[i]`
+    /// in straight flight; `active[i]` says whether it was in the airspace during the step.
+    ///
+    /// # Complexity
+    /// O(n²) per step.
+    pub fn step(&mut self, t: Real, dt: Real, from: &[Vec3], to: &[Vec3], active: &[bool]) {
+        let s = self.separation;
+        let mut los_end = std::collections::BTreeSet::new();
+        let mut cyl_end = std::collections::BTreeSet::new();
+        for i in 0..from.len() {
+            if !active[i] {
+                continue;
+            }
+            for j in i + 1..from.len() {
+                if !active[j] {
+                    continue;
+                }
+                let r = from[j] - from[i];
+                let v = ((to[j] - to[i]) - r) / dt;
+                let (d, tau) = closest_approach_within(r, v, dt);
+                if self.min.is_none_or(|(m, _, _)| d < m) {
+                    self.min = Some((d, (i, j), t + tau));
+                }
+                if d >= s {
+                    continue;
+                }
+                if let Some((a, b)) = interval_within(r, v, s, dt) {
+                    self.los.inside((i, j), t, a, b, d);
+                    if b >= dt - 1e-12 {
+                        los_end.insert((i, j));
+                    }
+                }
+                if let Some((a, b)) = cylinder_interval(r, v, s, dt) {
+                    self.cylinder.inside((i, j), t, a, b, d);
+                    if b >= dt - 1e-12 {
+                        cyl_end.insert((i, j));
+                    }
+                }
+            }
+        }
+        self.los.end_step(|p| los_end.contains(p));
+        self.cylinder.end_step(|p| cyl_end.contains(p));
+    }
+
+    /// The report.
+    pub fn finish(self) -> SeparationReport {
+        SeparationReport {
+            min: self.min,
+            los: self.los.finish(),
+            cylinder: self.cylinder.finish(),
+        }
+    }
+}
+
+/// The part of [0, dt] during which a pair is inside the cylinder of radius and half-height
+/// S: horizontal distance below S and vertical distance below S at once.
+fn cylinder_interval(r: Vec3, v: Vec3, s: Real, dt: Real) -> Option<(Real, Real)> {
+    let rh = horizontal(r);
+    let vh = horizontal(v);
+    let (h0, h1) = interval_within(Vec3::new(rh.x, rh.y, 0.0), Vec3::new(vh.x, vh.y, 0.0), s, dt)?;
+    let (z0, z1) = if v.z.abs() < 1e-15 {
+        if r.z.abs() < s { (0.0, dt) } else { return None }
+    } else {
+        let a = (-s - r.z) / v.z;
+        let b = (s - r.z) / v.z;
+        (a.min(b).max(0.0), a.max(b).min(dt))
+    };
+    let (a, b) = (h0.max(z0), h1.min(z1));
+    (a < b).then_some((a, b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn minimum_between_samples_is_exact() {
+        // Head-on, 10 m lateral offset: samples at t = 0, 1 see 10.05 m; the minimum is 10 m.
+        let mut m = SeparationMonitor::new(35.0);
+        let from = [Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 10.0, 0.0)];
+        let to = [Vec3::new(1.0, 0.0, 0.0), Vec3::new(-1.0, 10.0, 0.0)];
+        m.step(0.0, 1.0, &from, &to, &[true, true]);
+        let r = m.finish();
+        let (d, pair, t) = r.min.unwrap();
+        assert!((d - 10.0).abs() < 1e-12);
+        assert_eq!(pair, (0, 1));
+        assert!((t - 0.5).abs() < 1e-12);
+        assert_eq!(r.los.len(), 1);
+        assert_eq!(r.cylinder.len(), 1);
+    }
+
+    #[test]
+    fn an_episode_spanning_steps_counts_once_with_its_duration() {
+        let mut m = SeparationMonitor::new(35.0);
+        // Relative speed 20 m/s along x with 0 offset: inside for 3.5 s.
+        let mut xi = -50.0;
+        for k in 0..6 {
+            let from = [Vec3::new(xi, 0.0, 0.0), Vec3::new(-xi, 0.0, 0.0)];
+            let to = [Vec3::new(xi + 10.0, 0.0, 0.0), Vec3::new(-xi - 10.0, 0.0, 0.0)];
+            m.step(k as f64, 1.0, &from, &to, &[true, true]);
+            xi += 10.0;
+        }
+        let r = m.finish();
+        assert_eq!(r.los.len(), 1);
+        assert!((r.los[0].duration - 3.5).abs() < 1e-9, "{}", r.los[0].duration);
+        assert!((r.los[0].start - 3.25).abs() < 1e-9);
+        assert!(r.los[0].min_distance < 1e-9);
+    }
+
+    #[test]
+    fn vertical_offset_prevents_cylinder_violation_but_not_los_inside_sphere() {
+        // 30 m vertical offset passing directly over: a LoS (30 < 35) and a cylinder violation.
+        let mut m = SeparationMonitor::new(35.0);
+        let from = [Vec3::new(-5.0, 0.0, 0.0), Vec3::new(5.0, 0.0, 30.0)];
+        let to = [Vec3::new(5.0, 0.0, 0.0), Vec3::new(-5.0, 0.0, 30.0)];
+        m.step(0.0, 1.0, &from, &to, &[true, true]);
+        let r = m.finish();
+        assert_eq!(r.los.len(), 1);
+        assert_eq!(r.cylinder.len(), 1);
+        // 36 m vertical offset: neither.
+        let mut m = SeparationMonitor::new(35.0);
+        let from = [Vec3::new(-5.0, 0.0, 0.0), Vec3::new(5.0, 0.0, 36.0)];
+        let to = [Vec3::new(5.0, 0.0, 0.0), Vec3::new(-5.0, 0.0, 36.0)];
+        m.step(0.0, 1.0, &from, &to, &[true, true]);
+        let r = m.finish();
+        assert!(r.los.is_empty() && r.cylinder.is_empty());
+        assert!((r.min.unwrap().0 - 36.0).abs() < 1e-12);
+    }
+}

@@ -37,3 +37,196 @@ impl Sense {
         }
     }
 }
+
+use crate::math::Real;
+use crate::motion::{Uav, VerticalCommand};
+use crate::network::{Graph, ThreatNetwork, Traffic, pair_status};
+use crate::params::Params;
+use crate::resolve::maneuver::{commanded_velocity, most_urgent_intruder, vertical_command};
+
+/// The three terms of the objective for one sense, before and after normalisation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SenseEvaluation {
+    /// The sense evaluated.
+    pub sense: Sense,
+    /// Its command; `None` when the floor or ceiling forbids the sense.
+    pub command: Option<VerticalCommand>,
+    /// Z_k(s): fraction of the other UAVs of the collision space lying in direction s.
+    pub intruders: Real,
+    /// R_k(s) = M/(N − I): remaining threat per active node of the predicted network (1/s).
+    pub robustness: Real,
+    /// C_k(s) = C/(N − I): components of two or more nodes per active node.
+    pub components: Real,
+    /// O_k(s) with each term normalised over the two senses (eq. 18).
+    pub objective: Real,
+}
+
+/// The sense chosen for a key UAV, with both evaluations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SenseDecision {
+    /// The chosen sense.
+    pub sense: Sense,
+    /// Its command.
+    pub command: VerticalCommand,
+    /// Climb, then descend.
+    pub evaluations: [SenseEvaluation; 2],
+}
+
+/// The predicted network after key UAV `k` flies `cmd`: the collision space's edges without
+/// k's, plus k's edges recomputed against every active UAV (new encounters included).
+fn predicted_network(
+    traffic: &Traffic,
+    network: &ThreatNetwork,
+    uavs: &[Uav],
+    k: usize,
+    space: &[usize],
+    cmd: &VerticalCommand,
+    params: &Params,
+) -> Graph {
+    let mut predicted = traffic.clone();
+    predicted.vel[k] = commanded_velocity(&uavs[k], cmd, params);
+    let mut nodes: Vec<usize> = space.to_vec();
+    let mut k_edges = Vec::new();
+    for j in 0..traffic.len() {
+        if j == k || !traffic.active[j] {
+            continue;
+        }
+        let s = pair_status(&predicted, k, j, params);
+        if s.edge {
+            k_edges.push((j, s.weight));
+            if !nodes.contains(&j) {
+                nodes.push(j);
+            }
+        }
+    }
+    let mut g = network.graph.induced(&nodes);
+    let local = |u: usize| nodes.iter().position(|&x| x == u).unwrap_or(0);
+    let lk = local(k);
+    g.clear_edges(lk);
+    for (j, w) in k_edges {
+        g.add_edge(lk, local(j), w);
+    }
+    g
+}
+
+/// Z, R and C of eq. 15-17 on a predicted network.
+fn terms(g: &Graph, traffic: &Traffic, k: usize, space: &[usize], sense: Sense) -> (Real, Real, Real) {
+    let others: Vec<usize> = space.iter().copied().filter(|&i| i != k).collect();
+    // Eq. 15 as printed sums sgn over all UAVs and does not depend on the sense; its intent is
+    // the number of intruders in the chosen direction.
+    let z = if others.is_empty() {
+        0.0
+    } else {
+        others
+            .iter()
+            .filter(|&&i| sense.sign() * (traffic.pos[i].z - traffic.pos[k].z) > 0.0)
+            .count() as Real
+            / others.len() as Real
+    };
+    let n = g.node_count();
+    let isolated = (0..n).filter(|&a| g.degree(a) == 0).count();
+    let active = n - isolated;
+    if active == 0 {
+        return (z, 0.0, 0.0);
+    }
+    let threat: Real = g.edges().map(|(_, _, w)| w).sum();
+    let comps = g.components().iter().filter(|c| c.len() > 1).count();
+    (z, threat / active as Real, comps as Real / active as Real)
+}
+
+/// Divides both values by the larger, 0/0 = 0 (the normalisation eq. 18 calls for).
+fn normalised(a: Real, b: Real) -> (Real, Real) {
+    let m = a.abs().max(b.abs());
+    if m > 0.0 { (a / m, b / m) } else { (0.0, 0.0) }
+}
+
+/// Chooses climb or descend for key UAV `k` of collision space `space` (eq. 15-18, spec §5).
+///
+/// For each sense the network is predicted after k flies its command and scored by
+/// O = w1·Z + w2·R + w3·C, each term normalised over the two senses; the lower O wins. Ties go
+/// to the sense that does not cross the most urgent intruder's altitude (TCAS's preference),
+/// then to descend. A sense blocked by the floor or the ceiling is never chosen while the other
+/// is open; when both are blocked, the one with more room is flown to the band's edge.
+pub fn select_sense(
+    traffic: &Traffic,
+    network: &ThreatNetwork,
+    uavs: &[Uav],
+    k: usize,
+    space: &[usize],
+    t: Real,
+    params: &Params,
+) -> SenseDecision {
+    let intruder = most_urgent_intruder(traffic, network, k, params);
+    let eval = |sense: Sense| {
+        let command = vertical_command(traffic, &uavs[k], k, intruder, sense, t, params);
+        let (z, r, c) = match &command {
+            Some(cmd) => terms(
+                &predicted_network(traffic, network, uavs, k, space, cmd, params),
+                traffic,
+                k,
+                space,
+                sense,
+            ),
+            None => (Real::INFINITY, Real::INFINITY, Real::INFINITY),
+        };
+        SenseEvaluation {
+            sense,
+            command,
+            intruders: z,
+            robustness: r,
+            components: c,
+            objective: 0.0,
+        }
+    };
+    let mut climb = eval(Sense::Climb);
+    let mut descend = eval(Sense::Descend);
+    let w = params.sense_weights;
+    if climb.command.is_some() && descend.command.is_some() {
+        let (zc, zd) = normalised(climb.intruders, descend.intruders);
+        let (rc, rd) = normalised(climb.robustness, descend.robustness);
+        let (cc, cd) = normalised(climb.components, descend.components);
+        climb.objective = w.intruders * zc + w.robustness * rc + w.components * cc;
+        descend.objective = w.intruders * zd + w.robustness * rd + w.components * cd;
+    } else {
+        climb.objective = if climb.command.is_some() { 0.0 } else { Real::INFINITY };
+        descend.objective = if descend.command.is_some() { 0.0 } else { Real::INFINITY };
+    }
+    let non_crossing = match intruder {
+        Some((j, _)) if traffic.pos[j].z < traffic.pos[k].z => Sense::Climb,
+        _ => Sense::Descend,
+    };
+    let sense = if (climb.objective - descend.objective).abs() <= 1e-12 {
+        non_crossing
+    } else if climb.objective < descend.objective {
+        Sense::Climb
+    } else {
+        Sense::Descend
+    };
+    let command = match (sense, climb.command, descend.command) {
+        (Sense::Climb, Some(c), _) | (Sense::Descend, _, Some(c)) => c,
+        _ => band_edge_command(&uavs[k], intruder.map(|(j, _)| j), t, params),
+    };
+    SenseDecision {
+        sense: command.sense,
+        command,
+        evaluations: [climb, descend],
+    }
+}
+
+/// Both senses blocked: fly to the edge of the band with more room.
+fn band_edge_command(uav: &Uav, intruder: Option<usize>, t: Real, params: &Params) -> VerticalCommand {
+    let up = params.max_altitude_m - uav.pos.z;
+    let down = uav.pos.z - params.min_altitude_m;
+    let (sense, target_z) = if up > down {
+        (Sense::Climb, params.max_altitude_m)
+    } else {
+        (Sense::Descend, params.min_altitude_m)
+    };
+    VerticalCommand {
+        sense,
+        target_z,
+        rate_mps: uav.speed * params.pitch_max_rad.sin(),
+        intruder,
+        issued_at: t,
+    }
+}

@@ -1,5 +1,7 @@
 //! The simulation: the resolution loop of Algorithm 1 over time (spec §7).
 
 mod record;
+mod run;
 
 pub use record::{Event, EventKind, NetworkSnapshot, RunResult, TrajectoryRow};
+pub use run::run;

@@ -1,0 +1,124 @@
+//! `cacn run SCENARIO`: fly a scenario with a resolution method and write the output folder.
+
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use cacn::Scenario;
+use cacn::resolve::{METHODS, resolver_by_name};
+use cacn::sim::{EventKind, RunResult};
+
+use crate::error::{CliError, io_error};
+
+/// A `--method` value, checked against the registry when parsed.
+#[derive(Debug, Clone)]
+pub struct MethodArg(pub String);
+
+impl FromStr for MethodArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        resolver_by_name(s, 0)
+            .map(|_| MethodArg(s.to_string()))
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// Arguments of `cacn run`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario file (.toml or .json).
+    pub scenario: PathBuf,
+    /// Resolution method.
+    #[arg(long, default_value = "contraction")]
+    pub method: MethodArg,
+    /// Seed of everything random in the run (default: the scenario's `params.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Output folder (default: cacn-out/SCENARIO-METHOD).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Loads and runs the scenario.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let scenario = cacn::scenario::load(&args.scenario).map_err(|e| CliError::input(e.to_string()))?;
+    execute(&scenario, &args.method.0, args.seed, args.out)
+}
+
+/// Runs `scenario` with `method`, writes the output folder and prints the summary table.
+pub fn execute(scenario: &Scenario, method: &str, seed: Option<u64>, out: Option<PathBuf>) -> Result<(), CliError> {
+    let mut scenario = scenario.clone();
+    if let Some(seed) = seed {
+        scenario.params.seed = seed;
+    }
+    let mut resolver = resolver_by_name(method, scenario.params.seed)
+        .map_err(|e| CliError::input(format!("--method: {e} (known: {})", METHODS.join(", "))))?;
+    let run = cacn::sim::run(&scenario, resolver.as_mut());
+    let dir = out.unwrap_or_else(|| default_out_dir(scenario.display_name(), method));
+    let mut written = cacn::output::write_run_files(&run, &dir).map_err(|e| io_error(&dir, e))?;
+    written.extend(write_plots(&run, &dir)?);
+    print_summary(&run);
+    println!("wrote {}", dir.display());
+    for p in written {
+        println!("  {}", p.display());
+    }
+    Ok(())
+}
+
+/// `cacn-out/NAME-METHOD`, with the name made safe for a file system.
+fn default_out_dir(name: &str, method: &str) -> PathBuf {
+    let safe: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .collect();
+    Path::new("cacn-out").join(format!("{safe}-{method}"))
+}
+
+fn write_plots(_run: &RunResult, _dir: &Path) -> Result<Vec<PathBuf>, CliError> {
+    Ok(Vec::new())
+}
+
+/// The short summary table on stdout.
+fn print_summary(run: &RunResult) {
+    let s = &run.summary;
+    let fmt_opt = |x: Option<f64>, d: usize| x.map_or("-".to_string(), |v| format!("{v:.d$}"));
+    println!("scenario {}  method {}", s.scenario, s.method);
+    let rows: Vec<(&str, String)> = vec![
+        ("UAVs arrived", format!("{}/{}", s.arrived, s.uav_count)),
+        ("simulated time (s)", format!("{:.1}", s.sim_time_s)),
+        ("min separation (m)", fmt_opt(s.min_separation_m, 2)),
+        ("losses of separation", s.los_events.to_string()),
+        ("conflicts (TA episodes)", s.conflicts.to_string()),
+        ("intrusion prevention rate", fmt_opt(s.ipr, 3)),
+        ("manoeuvres", s.maneuvers.to_string()),
+        ("RTF mean (1/s)", format!("{:.4}", s.rtf_mean)),
+        ("extra flight time (s)", format!("{:.2}", s.extra_time_s)),
+        ("extra path (m)", format!("{:.2}", s.extra_path_m)),
+        ("compute (ms)", format!("{:.2}", s.compute_s * 1e3)),
+    ];
+    for (k, v) in rows {
+        println!("  {k:<28}{v:>12}");
+    }
+    let mut first_ta = None;
+    for e in &run.events {
+        match &e.kind {
+            EventKind::Ta { pair } if first_ta.is_none() => {
+                first_ta = Some(*pair);
+                println!("  first TA at t={:.0}s: {} with {}", e.t, run.ids[pair.0], run.ids[pair.1]);
+            }
+            EventKind::KeyNode { uav, .. } if first_ta.is_some() => {
+                let sense = run.events.iter().find_map(|m| match &m.kind {
+                    EventKind::Maneuver { uav: u, sense, .. } if *u == *uav && m.t == e.t => Some(sense.as_str()),
+                    _ => None,
+                });
+                println!(
+                    "  first key node at t={:.0}s: {} ({})",
+                    e.t,
+                    run.ids[*uav],
+                    sense.unwrap_or("command unchanged")
+                );
+                break;
+            }
+            _ => {}
+        }
+    }
+}

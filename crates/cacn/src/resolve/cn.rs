@@ -1,0 +1,67 @@
+//! The paper's method (Algorithm 1, spec §7): per collision space, one key UAV at a time, a
+//! flight-level change in the sense the objective prefers, then re-prediction.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::{Resolver, StepContext};
+use crate::select::{KeyNodeMethod, select_key_node};
+use crate::sense::select_sense;
+
+/// The complex-network resolver with a key-node selection method.
+#[derive(Debug, Clone)]
+pub struct CnResolver {
+    method: KeyNodeMethod,
+    rng: ChaCha8Rng,
+}
+
+impl CnResolver {
+    /// A resolver selecting key nodes by `method`; `seed` drives `random`.
+    pub fn new(method: KeyNodeMethod, seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // A stream of its own, so other random draws of a run never shift this one.
+        rng.set_stream(0x6b65_795f_6e6f_6465);
+        Self { method, rng }
+    }
+}
+
+impl Resolver for CnResolver {
+    fn name(&self) -> &str {
+        self.method.as_str()
+    }
+
+    /// Algorithm 1's while-loop, made to terminate (spec §7): while an alert remains among UAVs
+    /// not yet commanded in this step, take its collision space, choose one key node among the
+    /// uncommanded UAVs, choose its sense, command it and re-predict. Each pass commands one
+    /// more UAV, so the loop ends within n passes.
+    fn resolve(&mut self, ctx: &mut StepContext<'_>) {
+        loop {
+            let open = ctx
+                .network
+                .alerts
+                .iter()
+                .find(|&&(a, b)| !ctx.commanded[a] || !ctx.commanded[b])
+                .copied();
+            let Some((a, _)) = open else { break };
+            let space = ctx
+                .network
+                .collision_spaces()
+                .into_iter()
+                .find(|c| c.binary_search(&a).is_ok())
+                .unwrap_or_default();
+            if space.is_empty() {
+                break;
+            }
+            let graph = ctx.network.graph.induced(&space);
+            let eligible: Vec<bool> = space.iter().map(|&u| !ctx.commanded[u]).collect();
+            let Some(local) = select_key_node(self.method, &graph, &eligible, &mut self.rng) else {
+                break;
+            };
+            let k = space[local];
+            let decision = select_sense(ctx.traffic, ctx.network, ctx.uavs, k, &space, ctx.t, ctx.params);
+            ctx.command(k, decision.command);
+            let method = self.method.as_str();
+            ctx.record_key_node(k, method, &space);
+        }
+    }
+}

@@ -1,0 +1,162 @@
+//! Conflict resolution: the [`Resolver`] trait that the paper's method and every baseline
+//! implement, the step context they act through, and the registry of methods by name.
+
+mod cn;
+pub mod maneuver;
+mod none;
+
+pub use cn::CnResolver;
+pub use none::NoResolution;
+
+use crate::math::Real;
+use crate::motion::{Mode, Uav, VerticalCommand};
+use crate::network::{ThreatNetwork, Traffic, threat_weight};
+use crate::params::Params;
+use crate::select::KeyNodeMethod;
+use crate::sim::{Event, EventKind};
+
+/// A conflict-resolution method. Each step, after guidance and detection, the simulator hands
+/// it the airspace; it issues commands through [`StepContext::command`].
+pub trait Resolver {
+    /// The name used by `--method` and in output files.
+    fn name(&self) -> &str;
+
+    /// Resolve the alerts of this step.
+    fn resolve(&mut self, ctx: &mut StepContext<'_>);
+}
+
+/// What a resolver sees and may change during one step.
+pub struct StepContext<'a> {
+    /// Current time (s).
+    pub t: Real,
+    /// Parameters.
+    pub params: &'a Params,
+    /// Every UAV.
+    pub uavs: &'a mut [Uav],
+    /// Positions and planned velocities; kept in step with `uavs` by [`Self::command`].
+    pub traffic: &'a mut Traffic,
+    /// The threat network; kept in step with `traffic` by [`Self::command`].
+    pub network: &'a mut ThreatNetwork,
+    /// UAVs commanded during this step.
+    pub commanded: Vec<bool>,
+    /// Events of this step.
+    pub events: Vec<Event>,
+    /// UAVs chosen as key nodes during this step.
+    pub key_nodes: Vec<usize>,
+    /// Residual threat factor RTF_t of each key-node selection of this step (eq. 20).
+    pub rtf_samples: Vec<Real>,
+}
+
+impl<'a> StepContext<'a> {
+    /// Creates the context of one step.
+    pub fn new(
+        t: Real,
+        params: &'a Params,
+        uavs: &'a mut [Uav],
+        traffic: &'a mut Traffic,
+        network: &'a mut ThreatNetwork,
+    ) -> Self {
+        let n = uavs.len();
+        Self {
+            t,
+            params,
+            uavs,
+            traffic,
+            network,
+            commanded: vec![false; n],
+            events: Vec::new(),
+            key_nodes: Vec::new(),
+            rtf_samples: Vec::new(),
+        }
+    }
+
+    /// Puts UAV `k` on `cmd`: re-plans its step, updates the traffic and the network, logs a
+    /// `maneuver` event. A command equal to the one in force (same sense, target within 1 m)
+    /// is kept and not logged again, so a persisting alert does not inflate the count.
+    pub fn command(&mut self, k: usize, cmd: VerticalCommand) {
+        self.commanded[k] = true;
+        let uav = &mut self.uavs[k];
+        let same = uav.mode == Mode::Avoid
+            && uav
+                .command
+                .is_some_and(|c| c.sense == cmd.sense && (c.target_z - cmd.target_z).abs() < 1.0);
+        if same {
+            return;
+        }
+        uav.mode = Mode::Avoid;
+        uav.command = Some(cmd);
+        uav.plan_step(self.params);
+        self.traffic.vel[k] = uav.velocity();
+        self.network.update_node(self.traffic, k, self.params);
+        self.events.push(Event {
+            t: self.t,
+            kind: EventKind::Maneuver {
+                uav: k,
+                sense: cmd.sense,
+                target_z: cmd.target_z,
+            },
+        });
+    }
+
+    /// Logs the choice of key node `k` in `space` and its residual threat factor.
+    pub fn record_key_node(&mut self, k: usize, method: &str, space: &[usize]) {
+        self.key_nodes.push(k);
+        self.rtf_samples.push(residual_threat(self.traffic, k, self.params.rtf_radius()));
+        self.events.push(Event {
+            t: self.t,
+            kind: EventKind::KeyNode {
+                uav: k,
+                method: method.to_string(),
+                collision_space: space.to_vec(),
+            },
+        });
+    }
+}
+
+/// The residual threat factor around key node `k` (eq. 20, spec §8): the summed threat weights
+/// of the pairs among the UAVs within `radius` of k, per UAV of that area, after the manoeuvre.
+///
+/// The paper leaves t_ij^k undefined; it is read here as ω_ij, the weight of eq. 10.
+pub fn residual_threat(traffic: &Traffic, k: usize, radius: Real) -> Real {
+    let area: Vec<usize> = (0..traffic.len())
+        .filter(|&i| traffic.active[i] && (traffic.pos[i] - traffic.pos[k]).length() <= radius)
+        .collect();
+    if area.is_empty() {
+        return 0.0;
+    }
+    let mut sum = 0.0;
+    for (a, &i) in area.iter().enumerate() {
+        for &j in &area[a + 1..] {
+            sum += threat_weight(traffic.pos[j] - traffic.pos[i], traffic.vel[j] - traffic.vel[i]);
+        }
+    }
+    sum / area.len() as Real
+}
+
+/// The names `--method` accepts.
+pub const METHODS: &[&str] = &["contraction", "degree", "random", "contraction-weighted", "none"];
+
+/// An unknown `--method` name.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown method `{name}`; expected one of: {}", METHODS.join(", "))]
+pub struct UnknownMethod {
+    /// The name given.
+    pub name: String,
+}
+
+/// The resolver called `name`, seeded with `seed` where it draws random numbers.
+pub fn resolver_by_name(name: &str, seed: u64) -> Result<Box<dyn Resolver>, UnknownMethod> {
+    let key = match name {
+        "contraction" => KeyNodeMethod::Contraction,
+        "degree" => KeyNodeMethod::Degree,
+        "random" => KeyNodeMethod::Random,
+        "contraction-weighted" => KeyNodeMethod::ContractionWeighted,
+        "none" => return Ok(Box::new(NoResolution)),
+        _ => {
+            return Err(UnknownMethod {
+                name: name.to_string(),
+            });
+        }
+    };
+    Ok(Box::new(CnResolver::new(key, seed)))
+}

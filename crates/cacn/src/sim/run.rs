@@ -1,0 +1,288 @@
+//! The time loop: guidance, detection, resolution, return, motion, logging.
+
+use std::collections::BTreeSet;
+use std::time::Instant;
+
+use super::record::{Event, EventKind, NetworkSnapshot, RunResult, TrajectoryRow};
+use crate::math::Real;
+use crate::metrics::{SeparationMonitor, Summary};
+use crate::motion::{Mode, Uav};
+use crate::network::{ThreatNetwork, Traffic};
+use crate::resolve::maneuver::may_return;
+use crate::resolve::{Resolver, StepContext};
+use crate::scenario::Scenario;
+
+/// Flies `scenario` with `resolver` until every UAV has arrived or `max_time_s` is reached.
+///
+/// Each step (spec §7): every UAV plans its step (route, command or return); all pairs are
+/// tested for traffic alerts and the threat network is built; the resolver commands key UAVs;
+/// UAVs clear of their threats start back to their routes; everyone moves by Δt. The run is
+/// deterministic: the same scenario, resolver and seed give the same result, bit for bit,
+/// except the wall-clock `compute_s`.
+///
+/// # Examples
+/// ```
+/// use cacn::{Scenario, UavSpec, math::Vec3};
+/// use cacn::resolve::resolver_by_name;
+/// let scenario = Scenario {
+///     name: Some("head-on".into()),
+///     params: Default::default(),
+///     uavs: vec![
+///         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None },
+///         UavSpec { id: "B".into(), start: Vec3::new(2000.0, 0.0, 100.0), goal: Vec3::new(0.0, 0.0, 100.0), speed_mps: None },
+///     ],
+/// };
+/// let mut resolver = resolver_by_name("contraction", 1).unwrap();
+/// let run = cacn::sim::run(&scenario, resolver.as_mut());
+/// assert_eq!(run.summary.arrived, 2);
+/// assert_eq!(run.summary.los_events, 0);
+/// assert!(run.summary.min_separation_m.unwrap() >= 35.0);
+/// ```
+pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
+    let params = &scenario.params;
+    let n = scenario.uavs.len();
+    let dt = params.step_s;
+    let mut uavs: Vec<Uav> = (0..n)
+        .map(|i| {
+            let u = &scenario.uavs[i];
+            Uav::new(u.start, u.goal, scenario.speed_of(i), params)
+        })
+        .collect();
+    let ids: Vec<String> = scenario.uavs.iter().map(|u| u.id.clone()).collect();
+    let mut rows = Vec::new();
+    let mut events = Vec::new();
+    let mut monitor = SeparationMonitor::new(params.separation_m);
+    let mut previous_alerts: BTreeSet<(usize, usize)> = BTreeSet::new();
+    let mut first_alert: Option<NetworkSnapshot> = None;
+    let mut conflicts = 0usize;
+    let mut rtf_samples: Vec<Real> = Vec::new();
+    let mut key_node_selections = 0usize;
+    let (mut detect_s, mut resolve_s) = (0.0, 0.0);
+    let mut t = 0.0;
+    let mut steps = 0usize;
+    let max_steps = (params.max_time_s / dt).ceil() as usize;
+
+    while steps < max_steps && uavs.iter().any(Uav::is_active) {
+        for u in uavs.iter_mut() {
+            u.plan_step(params);
+        }
+        let clock = Instant::now();
+        let mut traffic = Traffic {
+            pos: uavs.iter().map(|u| u.pos).collect(),
+            vel: uavs.iter().map(Uav::velocity).collect(),
+            active: uavs.iter().map(Uav::is_active).collect(),
+        };
+        let mut network = ThreatNetwork::build(&traffic, params);
+        detect_s += clock.elapsed().as_secs_f64();
+
+        for &pair in network.alerts.difference(&previous_alerts) {
+            conflicts += 1;
+            events.push(Event {
+                t,
+                kind: EventKind::Ta { pair },
+            });
+        }
+        previous_alerts = network.alerts.clone();
+        let snapshot_before = (first_alert.is_none() && !network.alerts.is_empty()).then(|| NetworkSnapshot {
+            t,
+            positions: traffic.pos.clone(),
+            active: traffic.active.clone(),
+            edges: network.graph.edges().collect(),
+            alerts: network.alerts.iter().copied().collect(),
+            collision_space: Vec::new(),
+            key_node: None,
+        });
+
+        let clock = Instant::now();
+        let mut ctx = StepContext::new(t, params, &mut uavs, &mut traffic, &mut network);
+        resolver.resolve(&mut ctx);
+        let StepContext {
+            commanded,
+            events: step_events,
+            key_nodes,
+            rtf_samples: step_rtf,
+            ..
+        } = ctx;
+        // UAVs clear of their threats start back to their routes (spec §6).
+        let mut returning = Vec::new();
+        for k in 0..n {
+            if !commanded[k] && uavs[k].mode == Mode::Avoid && may_return(&traffic, &network, &uavs, k, params) {
+                returning.push(k);
+            }
+        }
+        for &k in &returning {
+            uavs[k].mode = Mode::Return;
+            uavs[k].plan_step(params);
+            traffic.vel[k] = uavs[k].velocity();
+            events.push(Event {
+                t,
+                kind: EventKind::Return { uav: k },
+            });
+        }
+        resolve_s += clock.elapsed().as_secs_f64();
+
+        if let Some(mut snap) = snapshot_before {
+            if let Some(Event {
+                kind: EventKind::KeyNode { uav, collision_space, .. },
+                ..
+            }) = step_events.iter().find(|e| matches!(e.kind, EventKind::KeyNode { .. }))
+            {
+                snap.key_node = Some(*uav);
+                snap.collision_space = collision_space.clone();
+            } else if let Some(space) = network.collision_spaces().into_iter().next() {
+                snap.collision_space = space;
+            }
+            first_alert = Some(snap);
+        }
+        key_node_selections += key_nodes.len();
+        rtf_samples.extend(step_rtf);
+        events.extend(step_events);
+
+        // Log the state at t with the velocity flown from t.
+        for (i, u) in uavs.iter().enumerate() {
+            let approaching = network
+                .graph
+                .neighbors(i)
+                .iter()
+                .filter_map(|&(j, _)| {
+                    traffic
+                        .geometry(i, j, &crate::detect::AlertThresholds::from_params(params))
+                        .tau_mod
+                })
+                .min_by(Real::total_cmp);
+            rows.push(TrajectoryRow {
+                t,
+                uav: i,
+                pos: u.pos,
+                vel: u.velocity(),
+                heading: u.heading,
+                pitch: if u.is_active() { u.pitch } else { 0.0 },
+                mode: u.mode,
+                sense: u.command.map(|c| c.sense),
+                strength: network.graph.strength(i),
+                approaching_time_s: approaching,
+                time_cost_s: u.arrived_at.unwrap_or(t),
+                key_node: key_nodes.contains(&i),
+            });
+        }
+
+        let from: Vec<_> = uavs.iter().map(|u| u.pos).collect();
+        let was_active: Vec<bool> = uavs.iter().map(Uav::is_active).collect();
+        for u in uavs.iter_mut() {
+            u.advance(t, params);
+        }
+        let to: Vec<_> = uavs.iter().map(|u| u.pos).collect();
+        monitor.step(t, dt, &from, &to, &was_active);
+        for (i, u) in uavs.iter().enumerate() {
+            if was_active[i] && !u.is_active() {
+                events.push(Event {
+                    t: u.arrived_at.unwrap_or(t + dt),
+                    kind: EventKind::Arrived { uav: i },
+                });
+            }
+        }
+        steps += 1;
+        t = steps as Real * dt;
+    }
+    // The final state, so every trajectory ends where the UAV stopped.
+    for (i, u) in uavs.iter().enumerate() {
+        rows.push(TrajectoryRow {
+            t,
+            uav: i,
+            pos: u.pos,
+            vel: u.velocity(),
+            heading: u.heading,
+            pitch: if u.is_active() { u.pitch } else { 0.0 },
+            mode: u.mode,
+            sense: u.command.map(|c| c.sense),
+            strength: 0.0,
+            approaching_time_s: None,
+            time_cost_s: u.arrived_at.unwrap_or(t),
+            key_node: false,
+        });
+    }
+
+    let report = monitor.finish();
+    let s = params.separation_m;
+    for ep in &report.los {
+        events.push(Event {
+            t: ep.start,
+            kind: EventKind::Los {
+                pair: ep.pair,
+                distance_m: ep.min_distance,
+                duration_s: ep.duration,
+                severity: if s > 0.0 { (s - ep.min_distance) / s } else { 0.0 },
+            },
+        });
+    }
+    // Stable: events of one time keep the order they were logged in.
+    events.sort_by(|a, b| a.t.total_cmp(&b.t));
+
+    let maneuvers = events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Maneuver { .. }))
+        .count();
+    let los_events = report.los.len();
+    let mut extra_time = 0.0;
+    let mut extra_per_uav = Vec::with_capacity(n);
+    let (mut nominal_len, mut flown_len) = (0.0, 0.0);
+    for (i, u) in uavs.iter().enumerate() {
+        let nominal = u.route_length();
+        nominal_len += nominal;
+        flown_len += u.path_length;
+        let extra = u.arrived_at.map(|a| a - nominal / u.speed);
+        if let Some(e) = extra {
+            extra_time += e;
+        }
+        extra_per_uav.push((ids[i].clone(), extra));
+    }
+    let summary = Summary {
+        scenario: scenario.display_name().to_string(),
+        method: resolver.name().to_string(),
+        uav_count: n,
+        steps,
+        sim_time_s: t,
+        arrived: uavs.iter().filter(|u| u.arrived_at.is_some()).count(),
+        min_separation_m: report.min.map(|m| m.0),
+        min_separation_pair: report.min.map(|(_, (i, j), _)| (ids[i].clone(), ids[j].clone())),
+        min_separation_t: report.min.map(|m| m.2),
+        los_events,
+        los_time_s: report.los.iter().map(|e| e.duration).sum(),
+        los_max_severity: report
+            .los
+            .iter()
+            .map(|e| if s > 0.0 { (s - e.min_distance) / s } else { 0.0 })
+            .fold(0.0, Real::max),
+        cylinder_violations: report.cylinder.len(),
+        conflicts,
+        ipr: (conflicts > 0).then(|| (conflicts as Real - los_events as Real) / conflicts as Real),
+        maneuvers,
+        maneuvers_per_conflict: (conflicts > 0).then(|| maneuvers as Real / conflicts as Real),
+        key_node_selections,
+        rtf_mean: if rtf_samples.is_empty() {
+            0.0
+        } else {
+            rtf_samples.iter().sum::<Real>() / rtf_samples.len() as Real
+        },
+        rtf_sum: rtf_samples.iter().sum(),
+        extra_time_s: extra_time,
+        extra_time_per_uav_s: extra_per_uav,
+        extra_path_m: flown_len - nominal_len,
+        route_efficiency: if flown_len > 0.0 { nominal_len / flown_len } else { 1.0 },
+        compute_s: detect_s + resolve_s,
+        detect_s,
+        resolve_s,
+    };
+    RunResult {
+        scenario: summary.scenario.clone(),
+        method: summary.method.clone(),
+        ids,
+        params: params.clone(),
+        starts: scenario.uavs.iter().map(|u| u.start).collect(),
+        goals: scenario.uavs.iter().map(|u| u.goal).collect(),
+        rows,
+        events,
+        first_alert,
+        summary,
+    }
+}
