@@ -9,11 +9,15 @@
 
 pub mod case_study;
 pub mod detect;
+pub mod geo;
+pub mod generate;
 pub mod math;
 pub mod motion;
 pub mod network;
 pub mod output;
 pub mod params;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod resolve;
 pub mod scenario;
 pub mod select;

@@ -51,6 +51,8 @@ pub struct SenseEvaluation {
     pub sense: Sense,
     /// Its command; `None` when the floor or ceiling forbids the sense.
     pub command: Option<VerticalCommand>,
+    /// Whether the command reaches its level before the UAVs in the way come close.
+    pub reachable: bool,
     /// Z_k(s): fraction of the other UAVs of the collision space lying in direction s.
     pub intruders: Real,
     /// R_k(s) = M/(N − I): remaining threat per active node of the predicted network (1/s).
@@ -145,7 +147,8 @@ fn normalised(a: Real, b: Real) -> (Real, Real) {
 /// For each sense the network is predicted after k flies its command and scored by
 /// O = w1·Z + w2·R + w3·C, each term normalised over the two senses; the lower O wins. Ties go
 /// to the sense that does not cross the most urgent intruder's altitude (TCAS's preference),
-/// then to descend. A sense blocked by the floor or the ceiling is never chosen while the other
+/// then to descend. A sense that can reach its level in time is preferred to one that cannot.
+/// A sense blocked by the floor or the ceiling is never chosen while the other
 /// is open; when both are blocked, the one with more room is flown to the band's edge.
 pub fn select_sense(
     traffic: &Traffic,
@@ -158,7 +161,8 @@ pub fn select_sense(
 ) -> SenseDecision {
     let intruder = most_urgent_intruder(traffic, network, k, params);
     let eval = |sense: Sense| {
-        let command = vertical_command(traffic, &uavs[k], k, intruder, sense, t, params);
+        let planned = vertical_command(traffic, uavs, k, intruder.map(|(j, _)| j), sense, t, params);
+        let command = planned.map(|p| p.command);
         let (z, r, c) = match &command {
             Some(cmd) => terms(
                 &predicted_network(traffic, network, uavs, k, space, cmd, params),
@@ -172,6 +176,7 @@ pub fn select_sense(
         SenseEvaluation {
             sense,
             command,
+            reachable: planned.is_some_and(|p| p.reachable),
             intruders: z,
             robustness: r,
             components: c,
@@ -195,6 +200,15 @@ pub fn select_sense(
         Some((j, _)) if traffic.pos[j].z < traffic.pos[k].z => Sense::Climb,
         _ => Sense::Descend,
     };
+    // Safety before the objective: a sense that reaches its level in time beats one that
+    // cannot, whatever the domino terms say.
+    if climb.reachable != descend.reachable {
+        if climb.reachable {
+            descend.objective = Real::INFINITY;
+        } else {
+            climb.objective = Real::INFINITY;
+        }
+    }
     let sense = if (climb.objective - descend.objective).abs() <= 1e-12 {
         non_crossing
     } else if climb.objective < descend.objective {

@@ -4,10 +4,17 @@
 //! level co-altitude pair (r_z·v_z = 0), the most common encounter. Following the intent, the
 //! vertical test here holds when the pair is already within ZTHR or will be co-altitude within
 //! T_TA.
+//!
+//! The last term of eq. 8 compares the vertical distance at the horizontal closest approach
+//! with ZTHR. For a pair already inside DMOD and diverging horizontally, t_cpa = 0, so a UAV
+//! climbing or descending onto another that is still horizontally close would never alert.
+//! Following the intent (vertical proximity while horizontally close), the test here takes the
+//! smallest vertical distance over the time the pair is within DMOD horizontally (clipped to
+//! T_TA), which equals the distance at CPA for the level encounters the paper describes.
 
 use serde::{Deserialize, Serialize};
 
-use super::cpa::{HorizontalCpa, horizontal_cpa, modified_tau, time_to_coaltitude};
+use super::cpa::{HorizontalCpa, horizontal_cpa, interval_within, modified_tau, time_to_coaltitude};
 use crate::math::{Real, Vec3, horizontal};
 use crate::params::Params;
 
@@ -48,6 +55,9 @@ pub struct PairGeometry {
     pub v_z: Real,
     /// Vertical separation at the horizontal closest approach, r_z + v_z t_cpa (m, signed).
     pub z_at_cpa: Real,
+    /// Smallest vertical distance while horizontally within DMOD, within T_TA (m); equals
+    /// |z_at_cpa| when the pair never comes within DMOD.
+    pub z_min_inside: Real,
     /// Whether the traffic alert holds.
     pub ta: bool,
 }
@@ -65,7 +75,19 @@ impl PairGeometry {
         let horizontal_test = cpa.range < th.dmod_m
             || (cpa.closing && tau_mod.is_some_and(|t| t < th.t_ta_s) && cpa.d_cpa < th.dmod_m);
         let vertical_test = r.z.abs() < th.zthr_m || t_coa.is_some_and(|t| t < th.t_ta_s);
-        let ta = horizontal_test && vertical_test && z_at_cpa.abs() < th.zthr_m;
+        let z_min_inside = match interval_within(
+            Vec3::new(r_h.x, r_h.y, 0.0),
+            Vec3::new(v_h.x, v_h.y, 0.0),
+            th.dmod_m,
+            th.t_ta_s,
+        ) {
+            Some((a, b)) => {
+                let (za, zb) = (r.z + v.z * a, r.z + v.z * b);
+                if za * zb <= 0.0 { 0.0 } else { za.abs().min(zb.abs()) }
+            }
+            None => z_at_cpa.abs(),
+        };
+        let ta = horizontal_test && vertical_test && z_min_inside < th.zthr_m;
         Self {
             cpa,
             tau_mod,
@@ -73,6 +95,7 @@ impl PairGeometry {
             r_z: r.z,
             v_z: v.z,
             z_at_cpa,
+            z_min_inside,
             ta,
         }
     }
@@ -137,6 +160,17 @@ mod tests {
         let g = PairGeometry::new(Vec3::new(-500.0, 0.0, 100.0), Vec3::new(20.0, 0.0, -4.0), &TH);
         assert_eq!(g.t_coa, Some(25.0));
         assert!(g.z_at_cpa.abs() < 1e-9);
+        assert!(g.ta);
+    }
+
+    #[test]
+    fn climbing_onto_a_horizontally_close_diverging_uav_alerts() {
+        // 7 m apart horizontally and slowly diverging, 37 m apart vertically and closing at
+        // 4.8 m/s: the vertical distance at t_cpa = 0 is 37 m, but it falls below ZTHR within
+        // the time they stay within DMOD.
+        let g = PairGeometry::new(Vec3::new(7.0, 0.0, 37.0), Vec3::new(0.5, 0.0, -4.8), &TH);
+        assert_eq!(g.cpa.t_cpa, 0.0);
+        assert!(g.z_at_cpa > TH.zthr_m);
         assert!(g.ta);
     }
 

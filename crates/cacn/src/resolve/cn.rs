@@ -4,7 +4,9 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use super::maneuver::{most_urgent_intruder, vertical_command};
 use super::{Resolver, StepContext};
+use crate::motion::{Mode, VerticalCommand};
 use crate::select::{KeyNodeMethod, select_key_node};
 use crate::sense::select_sense;
 
@@ -32,8 +34,12 @@ impl Resolver for CnResolver {
 
     /// Algorithm 1's while-loop, made to terminate (spec §7): while an alert remains among UAVs
     /// not yet commanded in this step, take its collision space, choose one key node among the
-    /// uncommanded UAVs, choose its sense, command it and re-predict. Each pass commands one
-    /// more UAV, so the loop ends within n passes.
+    /// eligible UAVs, choose its sense, command it and re-predict. Each pass commands one more
+    /// UAV, so the loop ends within n passes.
+    ///
+    /// Eligible are the UAVs not yet commanded in this step, except those already avoiding
+    /// whose command works (they have no alert): re-commanding them would only make the
+    /// resolution flap.
     fn resolve(&mut self, ctx: &mut StepContext<'_>) {
         loop {
             let open = ctx
@@ -49,19 +55,36 @@ impl Resolver for CnResolver {
                 .into_iter()
                 .find(|c| c.binary_search(&a).is_ok())
                 .unwrap_or_default();
-            if space.is_empty() {
-                break;
-            }
             let graph = ctx.network.graph.induced(&space);
-            let eligible: Vec<bool> = space.iter().map(|&u| !ctx.commanded[u]).collect();
+            let eligible: Vec<bool> = space
+                .iter()
+                .map(|&u| {
+                    !ctx.commanded[u] && (ctx.uavs[u].mode != Mode::Avoid || ctx.network.in_alert(u))
+                })
+                .collect();
+            // The open alert has an uncommanded member, which is eligible: never None.
             let Some(local) = select_key_node(self.method, &graph, &eligible, &mut self.rng) else {
                 break;
             };
             let k = space[local];
-            let decision = select_sense(ctx.traffic, ctx.network, ctx.uavs, k, &space, ctx.t, ctx.params);
-            ctx.command(k, decision.command);
+            let command = keep_sense_command(ctx, k).unwrap_or_else(|| {
+                select_sense(ctx.traffic, ctx.network, ctx.uavs, k, &space, ctx.t, ctx.params).command
+            });
+            ctx.command(k, command);
             let method = self.method.as_str();
             ctx.record_key_node(k, method, &space);
         }
     }
+}
+
+/// A UAV chosen again while avoiding keeps its sense when that sense can still be flown in
+/// time, with a target recomputed for the traffic now: as in TCAS, a sense is reversed only
+/// when it cannot resolve. Without this, a key UAV chosen at consecutive steps flaps between climb and descend.
+fn keep_sense_command(ctx: &StepContext<'_>, k: usize) -> Option<VerticalCommand> {
+    let uav = &ctx.uavs[k];
+    let previous = uav.command.filter(|_| uav.mode == Mode::Avoid)?;
+    let intruder = most_urgent_intruder(ctx.traffic, ctx.network, k, ctx.params).map(|(j, _)| j);
+    vertical_command(ctx.traffic, ctx.uavs, k, intruder, previous.sense, ctx.t, ctx.params)
+        .filter(|p| p.reachable)
+        .map(|p| p.command)
 }

@@ -1,7 +1,7 @@
 //! The manoeuvre (eq. 19, spec §6): the target flight level for a sense, the vertical-rate
 //! command that reaches it by the closest approach, and the test for going back to the route.
 
-use crate::detect::{AlertThresholds, PairGeometry};
+use crate::detect::{AlertThresholds, PairGeometry, interval_within};
 use crate::math::{Real, horizontal};
 use crate::motion::{Mode, Uav, VerticalCommand, velocity_of};
 use crate::network::{ThreatNetwork, Traffic};
@@ -51,103 +51,143 @@ fn urgency(g: &PairGeometry) -> Real {
     g.tau_mod.unwrap_or(g.cpa.t_cpa)
 }
 
-/// A UAV whose altitude at its closest approach with `k` constrains k's target level.
+/// A UAV whose altitude constrains k's flight-level change: while it is horizontally within
+/// the protected radius of k, its altitude spans `lo..=hi`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LevelConstraint {
     /// The other UAV.
     pub uav: usize,
-    /// Its predicted altitude at the horizontal closest approach with k (m).
-    pub z_at_cpa: Real,
-    /// The time of that closest approach (s).
-    pub t_cpa: Real,
+    /// Its lowest predicted altitude while horizontally close (m).
+    pub lo: Real,
+    /// Its highest predicted altitude while horizontally close (m).
+    pub hi: Real,
+    /// When it comes within the protected radius (s from now; 0 if it is already).
+    pub t_in: Real,
 }
 
-/// The UAVs whose altitude matters for k's flight-level change: those that will pass within
-/// the protected horizontal radius of k inside the look-ahead, or are within it now.
-pub fn level_constraints(traffic: &Traffic, k: usize, params: &Params) -> Vec<LevelConstraint> {
-    let th = AlertThresholds::from_params(params);
+/// The altitude UAV `u` will have `t` seconds from now: its planned vertical speed, stopped at
+/// the level it is commanded to (avoiding) or at its route (returning), so a UAV about to level
+/// off is not extrapolated through the levels beyond.
+pub fn predicted_altitude(u: &Uav, vz: Real, t: Real) -> Real {
+    let linear = u.pos.z + vz * t;
+    let stop = match (u.mode, u.command) {
+        (Mode::Avoid, Some(c)) => Some(c.target_z),
+        (Mode::Return, Some(_)) => Some(u.route_altitude_at(u.pos)),
+        _ => None,
+    };
+    match stop {
+        Some(level) if (level - u.pos.z) * vz >= 0.0 && (linear - u.pos.z).abs() > (level - u.pos.z).abs() => level,
+        _ => linear,
+    }
+}
+
+/// The UAVs whose altitude matters for k's flight-level change: those that are, or will be
+/// within the look-ahead, horizontally closer to k than the protected radius
+/// max(DMOD, S)·m, with their altitude range over that time.
+///
+/// # Complexity
+/// O(n).
+pub fn level_constraints(traffic: &Traffic, uavs: &[Uav], k: usize, params: &Params) -> Vec<LevelConstraint> {
     let radius = params.dmod_m.max(params.separation_m) * params.margin;
     let mut out = Vec::new();
     for j in 0..traffic.len() {
         if j == k || !traffic.active[j] {
             continue;
         }
-        let g = traffic.geometry(k, j, &th);
-        let near_now = g.cpa.range < radius;
-        let will_pass =
-            g.cpa.closing && g.cpa.d_cpa < radius && g.cpa.t_cpa < params.t_net();
-        if near_now || will_pass {
-            let t = g.cpa.t_cpa;
-            out.push(LevelConstraint {
-                uav: j,
-                z_at_cpa: traffic.pos[j].z + traffic.vel[j].z * t,
-                t_cpa: t,
-            });
-        }
+        let r = traffic.pos[j] - traffic.pos[k];
+        let v = traffic.vel[j] - traffic.vel[k];
+        let flat = |x: crate::math::Vec3| crate::math::Vec3::new(x.x, x.y, 0.0);
+        let Some((t_in, t_out)) = interval_within(flat(r), flat(v), radius, params.t_net()) else {
+            continue;
+        };
+        let za = predicted_altitude(&uavs[j], traffic.vel[j].z, t_in);
+        let zb = predicted_altitude(&uavs[j], traffic.vel[j].z, t_out);
+        out.push(LevelConstraint {
+            uav: j,
+            lo: za.min(zb),
+            hi: za.max(zb),
+            t_in,
+        });
     }
     out
 }
 
-/// The target altitude z* for sense `s` against intruder `j` (spec §6): z_j(t_cpa) + s·m·S,
-/// then pushed past every constraining UAV whose predicted altitude lies within m·S of it, so
-/// the target that clears one intruder does not meet the next.
+/// The target altitude z* for sense `s` (spec §6): from k's altitude, pushed past every
+/// constraining UAV whose altitude range comes within m·S of it, so the level that clears the
+/// intruder does not meet the next UAV. Against the intruder alone this is the spec's
+/// z_j(t_cpa) + s·m·S for a level intruder.
 ///
-/// Returns `None` when the target lies beyond the floor or the ceiling: that sense is not
-/// available.
-pub fn target_altitude(
-    j_z_at_cpa: Real,
-    sense: Sense,
-    constraints: &[LevelConstraint],
-    params: &Params,
-) -> Option<Real> {
+/// Returns `None` when the target lies beyond the floor or the ceiling: that sense is closed.
+pub fn target_altitude(z_k: Real, sense: Sense, constraints: &[LevelConstraint], params: &Params) -> Option<Real> {
     let s = sense.sign();
     let gap = params.margin * params.separation_m;
-    let mut z = j_z_at_cpa + s * gap;
-    let mut levels: Vec<Real> = constraints.iter().map(|c| c.z_at_cpa).collect();
-    levels.sort_by(|a, b| (s * a).total_cmp(&(s * b)));
-    // One pass in the direction of the sense suffices: z only moves in that direction, so the
-    // levels already passed stay at least m·S behind.
-    for zc in levels {
-        if (z - zc).abs() < gap {
-            z = zc + s * gap;
+    let mut z = z_k;
+    let mut sorted: Vec<&LevelConstraint> = constraints.iter().collect();
+    // Climbing, the constraints are passed in order of their tops; descending, of their
+    // bottoms. One pass suffices: z only moves in the sense, away from those already passed.
+    sorted.sort_by(|a, b| {
+        let ka = if s > 0.0 { a.hi } else { -a.lo };
+        let kb = if s > 0.0 { b.hi } else { -b.lo };
+        ka.total_cmp(&kb).then(a.uav.cmp(&b.uav))
+    });
+    for c in sorted {
+        if z > c.lo - gap && z < c.hi + gap {
+            z = if s > 0.0 { c.hi + gap } else { c.lo - gap };
         }
     }
-    (params.min_altitude_m..=params.max_altitude_m)
-        .contains(&z)
-        .then_some(z)
+    (params.min_altitude_m..=params.max_altitude_m).contains(&z).then_some(z)
 }
 
-/// The vertical command for UAV `k` with sense `s` against its most urgent intruder `j`: the
-/// rate (z* − z_k)/max(t_cpa, Δt), within the pitch bound.
+/// A command and whether it can be flown in time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannedCommand {
+    /// The command.
+    pub command: VerticalCommand,
+    /// Whether the target is reached before the first UAV in the way comes horizontally close,
+    /// within the pitch bound.
+    pub reachable: bool,
+}
+
+/// The vertical command for UAV `k` with sense `s` (spec §6).
+///
+/// The rate is (z* − z_k)/max(t, Δt), where t is the earliest time a UAV in the way comes
+/// within the protected radius. The spec writes t_cpa; for a head-on pair the two differ by
+/// S/closure, but for UAVs converging slowly on near-parallel tracks the separation is lost
+/// long before the closest approach, which a target reached only at t_cpa would not prevent.
 ///
 /// Returns `None` when the sense is blocked by the floor or the ceiling.
 pub fn vertical_command(
     traffic: &Traffic,
-    uav: &Uav,
+    uavs: &[Uav],
     k: usize,
-    intruder: Option<(usize, PairGeometry)>,
+    intruder: Option<usize>,
     sense: Sense,
     t: Real,
     params: &Params,
-) -> Option<VerticalCommand> {
-    let constraints = level_constraints(traffic, k, params);
-    let (j, t_cpa, z_ref) = match intruder {
-        Some((j, g)) => (
-            Some(j),
-            g.cpa.t_cpa,
-            traffic.pos[j].z + traffic.vel[j].z * g.cpa.t_cpa,
-        ),
-        None => (None, 0.0, traffic.pos[k].z),
-    };
-    let target_z = target_altitude(z_ref, sense, &constraints, params)?;
+) -> Option<PlannedCommand> {
+    let uav = &uavs[k];
+    let constraints = level_constraints(traffic, uavs, k, params);
+    let z_k = uav.pos.z;
+    let target_z = target_altitude(z_k, sense, &constraints, params)?;
+    let gap = params.margin * params.separation_m;
+    let (path_lo, path_hi) = (z_k.min(target_z), z_k.max(target_z));
+    let t_need = constraints
+        .iter()
+        .filter(|c| c.hi + gap > path_lo && c.lo - gap < path_hi)
+        .map(|c| c.t_in)
+        .fold(Real::INFINITY, Real::min);
+    let t_need = if t_need.is_finite() { t_need } else { params.t_net() };
     let max_rate = uav.speed * params.pitch_max_rad.sin();
-    let rate = ((target_z - uav.pos.z).abs() / t_cpa.max(params.step_s)).min(max_rate);
-    Some(VerticalCommand {
-        sense,
-        target_z,
-        rate_mps: rate.max(1e-3),
-        intruder: j,
-        issued_at: t,
+    let needed = (target_z - z_k).abs() / t_need.max(params.step_s);
+    Some(PlannedCommand {
+        command: VerticalCommand {
+            sense,
+            target_z,
+            rate_mps: needed.clamp(1e-3, max_rate),
+            intruder,
+            issued_at: t,
+        },
+        reachable: needed <= max_rate * (1.0 + 1e-9),
     })
 }
 

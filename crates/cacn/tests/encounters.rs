@@ -1,0 +1,101 @@
+//! Canonical encounters, resolved by both CN methods with no loss of separation.
+
+use cacn::Scenario;
+use cacn::generate::{RandomCircle, circle, climb_through, crossing, head_on, overtake, random_circle};
+use cacn::resolve::resolver_by_name;
+use cacn::sim::{RunResult, run};
+
+fn fly(s: &Scenario, method: &str) -> RunResult {
+    let mut r = resolver_by_name(method, s.params.seed).unwrap();
+    run(s, r.as_mut())
+}
+
+fn assert_resolved(s: &Scenario) {
+    let none = fly(s, "none");
+    assert!(none.summary.conflicts > 0, "{}: no conflict to resolve", s.display_name());
+    for m in ["contraction", "degree"] {
+        let r = fly(s, m);
+        let sum = &r.summary;
+        assert_eq!(sum.los_events, 0, "{} with {m}: {sum:#?}", s.display_name());
+        assert!(sum.min_separation_m.unwrap() >= s.params.separation_m, "{} {m}", s.display_name());
+        assert_eq!(sum.arrived, s.uavs.len(), "{} with {m}", s.display_name());
+        assert!(sum.maneuvers >= 1);
+    }
+}
+
+#[test]
+fn head_on_is_resolved() {
+    assert_resolved(&head_on(2000.0, 0.0, 100.0));
+    assert_resolved(&head_on(2000.0, 20.0, 100.0));
+}
+
+#[test]
+fn crossings_are_resolved() {
+    for deg in [30.0f64, 60.0, 90.0, 135.0] {
+        assert_resolved(&crossing(1000.0, deg.to_radians(), 100.0));
+    }
+}
+
+#[test]
+fn overtaking_is_resolved() {
+    assert_resolved(&overtake(200.0, 5.0, 10.0, 100.0));
+}
+
+#[test]
+fn climbing_through_is_resolved() {
+    assert_resolved(&climb_through(1000.0, 150.0, 100.0));
+}
+
+#[test]
+fn circle_swaps_are_resolved() {
+    for n in [4, 8, 12] {
+        assert_resolved(&circle(n, 1000.0, 100.0));
+    }
+}
+
+#[test]
+fn dense_random_crossings_are_resolved() {
+    for n in [36, 42, 48] {
+        for seed in 1..=3 {
+            assert_resolved(&random_circle(&RandomCircle {
+                n,
+                seed,
+                ..Default::default()
+            }));
+        }
+    }
+}
+
+#[test]
+fn encounters_without_conflict_get_no_manoeuvre() {
+    // Parallel tracks 200 m apart, and a crossing 100 m apart vertically.
+    let mut s = head_on(2000.0, 200.0, 100.0);
+    s.uavs[1].start.y = 200.0;
+    let mut c = crossing(1000.0, 1.2, 100.0);
+    c.uavs[1].start.z = 200.0;
+    c.uavs[1].goal.z = 200.0;
+    for sc in [s, c] {
+        for m in ["contraction", "degree", "random", "none"] {
+            let r = fly(&sc, m);
+            assert_eq!(r.summary.conflicts, 0, "{m}");
+            assert_eq!(r.summary.maneuvers, 0, "{m}");
+        }
+    }
+}
+
+#[test]
+fn runs_are_deterministic_and_seeds_matter_for_random() {
+    let s = random_circle(&RandomCircle {
+        n: 30,
+        seed: 5,
+        ..Default::default()
+    });
+    let a = fly(&s, "random");
+    let b = fly(&s, "random");
+    assert_eq!(a.rows, b.rows);
+    assert_eq!(a.events, b.events);
+    let mut s2 = s.clone();
+    s2.params.seed = 6;
+    let c = fly(&s2, "random");
+    assert_ne!(a.events, c.events);
+}
