@@ -109,6 +109,25 @@ impl Uav {
         velocity_of(self.speed, self.heading, self.pitch)
     }
 
+    /// Seconds until the planned vertical motion stops at the commanded level (avoiding) or at
+    /// the route (returning); infinite in straight flight.
+    pub fn time_to_level(&self) -> Real {
+        let vz = self.velocity().z;
+        let level = match (self.mode, self.command) {
+            (Mode::Avoid, Some(c)) => c.target_z,
+            (Mode::Return, Some(_)) => self.route_altitude_at(self.pos),
+            _ => return Real::INFINITY,
+        };
+        let dz = level - self.pos.z;
+        if vz.abs() < 1e-9 {
+            0.0
+        } else if dz * vz <= 0.0 {
+            Real::INFINITY
+        } else {
+            dz / vz
+        }
+    }
+
     /// Whether the UAV is still in the airspace.
     pub fn is_active(&self) -> bool {
         self.mode != Mode::Arrived

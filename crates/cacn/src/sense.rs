@@ -53,6 +53,8 @@ pub struct SenseEvaluation {
     pub command: Option<VerticalCommand>,
     /// Whether the command reaches its level before the UAVs in the way come close.
     pub reachable: bool,
+    /// How deep its path cuts into a protected zone on the way (m); 0 when reachable.
+    pub violation_m: Real,
     /// Z_k(s): fraction of the other UAVs of the collision space lying in direction s.
     pub intruders: Real,
     /// R_k(s) = M/(N − I): remaining threat per active node of the predicted network (1/s).
@@ -87,6 +89,9 @@ fn predicted_network(
 ) -> Graph {
     let mut predicted = traffic.clone();
     predicted.vel[k] = commanded_velocity(&uavs[k], cmd, params);
+    if let Some(l) = predicted.level_s.get_mut(k) {
+        *l = (cmd.target_z - uavs[k].pos.z).abs() / cmd.rate_mps;
+    }
     let mut nodes: Vec<usize> = space.to_vec();
     let mut k_edges = Vec::new();
     for j in 0..traffic.len() {
@@ -147,7 +152,8 @@ fn normalised(a: Real, b: Real) -> (Real, Real) {
 /// For each sense the network is predicted after k flies its command and scored by
 /// O = w1·Z + w2·R + w3·C, each term normalised over the two senses; the lower O wins. Ties go
 /// to the sense that does not cross the most urgent intruder's altitude (TCAS's preference),
-/// then to descend. A sense that can reach its level in time is preferred to one that cannot.
+/// then to descend. A sense that can reach its level in time is preferred to one that cannot,
+/// and between two that cannot, the one whose path cuts less deep into a protected zone.
 /// A sense blocked by the floor or the ceiling is never chosen while the other
 /// is open; when both are blocked, the one with more room is flown to the band's edge.
 pub fn select_sense(
@@ -177,6 +183,7 @@ pub fn select_sense(
             sense,
             command,
             reachable: planned.is_some_and(|p| p.reachable),
+            violation_m: planned.map_or(Real::INFINITY, |p| p.violation_m),
             intruders: z,
             robustness: r,
             components: c,
@@ -202,10 +209,17 @@ pub fn select_sense(
     };
     // Safety before the objective: a sense that reaches its level in time beats one that
     // cannot, whatever the domino terms say.
+    // When neither can, the one whose path cuts less deep into a protected zone.
     if climb.reachable != descend.reachable {
         if climb.reachable {
             descend.objective = Real::INFINITY;
         } else {
+            climb.objective = Real::INFINITY;
+        }
+    } else if !climb.reachable && climb.command.is_some() && descend.command.is_some() {
+        if climb.violation_m < descend.violation_m {
+            descend.objective = Real::INFINITY;
+        } else if descend.violation_m < climb.violation_m {
             climb.objective = Real::INFINITY;
         }
     }

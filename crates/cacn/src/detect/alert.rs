@@ -62,10 +62,66 @@ pub struct PairGeometry {
     pub ta: bool,
 }
 
+/// The vertical intents of a pair: each UAV's vertical speed holds until it levels off at its
+/// commanded level (after `level_i_s`, `level_j_s` seconds; infinite for straight flight).
+///
+/// The system is cooperative and knows every UAV's command (the paper assumes global
+/// information), so the vertical proximity of the alert follows the commanded levels instead of
+/// extrapolating a climb through them. Without it two UAVs climbing to well separated levels
+/// would stay in alert, and be commanded again, until both had levelled off.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerticalIntent {
+    /// Vertical speed of i (m/s).
+    pub vz_i: Real,
+    /// Vertical speed of j (m/s).
+    pub vz_j: Real,
+    /// Time after which i is level (s).
+    pub level_i_s: Real,
+    /// Time after which j is level (s).
+    pub level_j_s: Real,
+}
+
+impl VerticalIntent {
+    /// Vertical separation z_j − z_i after `t` seconds, from `r_z` now.
+    fn separation_at(&self, r_z: Real, t: Real) -> Real {
+        r_z + self.vz_j * t.min(self.level_j_s) - self.vz_i * t.min(self.level_i_s)
+    }
+
+    /// The smallest |z_j − z_i| over [a, b]: the profile is piecewise linear with breaks where
+    /// a UAV levels off.
+    fn min_abs_separation(&self, r_z: Real, a: Real, b: Real) -> Real {
+        let mut ts = vec![a, b];
+        for x in [self.level_i_s, self.level_j_s] {
+            if x > a && x < b {
+                ts.push(x);
+            }
+        }
+        ts.sort_by(Real::total_cmp);
+        let mut best = Real::INFINITY;
+        for w in ts.windows(2) {
+            let (za, zb) = (self.separation_at(r_z, w[0]), self.separation_at(r_z, w[1]));
+            if za * zb <= 0.0 {
+                return 0.0;
+            }
+            best = best.min(za.abs()).min(zb.abs());
+        }
+        if ts.len() == 1 {
+            best = self.separation_at(r_z, a).abs();
+        }
+        best
+    }
+}
+
 impl PairGeometry {
     /// The detection quantities of a pair with relative position `r = p_j − p_i` and relative
-    /// velocity `v = v_j − v_i`.
+    /// velocity `v = v_j − v_i`, both UAVs in straight flight.
     pub fn new(r: Vec3, v: Vec3, th: &AlertThresholds) -> Self {
+        Self::with_intent(r, v, None, th)
+    }
+
+    /// As [`PairGeometry::new`], with the vertical proximity of the alert following the
+    /// commanded levels of `intent` when given.
+    pub fn with_intent(r: Vec3, v: Vec3, intent: Option<&VerticalIntent>, th: &AlertThresholds) -> Self {
         let r_h = horizontal(r);
         let v_h = horizontal(v);
         let cpa = horizontal_cpa(r_h, v_h);
@@ -81,11 +137,17 @@ impl PairGeometry {
             th.dmod_m,
             th.t_ta_s,
         ) {
-            Some((a, b)) => {
-                let (za, zb) = (r.z + v.z * a, r.z + v.z * b);
-                if za * zb <= 0.0 { 0.0 } else { za.abs().min(zb.abs()) }
-            }
-            None => z_at_cpa.abs(),
+            Some((a, b)) => match intent {
+                Some(it) => it.min_abs_separation(r.z, a, b),
+                None => {
+                    let (za, zb) = (r.z + v.z * a, r.z + v.z * b);
+                    if za * zb <= 0.0 { 0.0 } else { za.abs().min(zb.abs()) }
+                }
+            },
+            None => match intent {
+                Some(it) => it.separation_at(r.z, cpa.t_cpa).abs(),
+                None => z_at_cpa.abs(),
+            },
         };
         let ta = horizontal_test && vertical_test && z_min_inside < th.zthr_m;
         Self {
@@ -172,6 +234,24 @@ mod tests {
         assert_eq!(g.cpa.t_cpa, 0.0);
         assert!(g.z_at_cpa > TH.zthr_m);
         assert!(g.ta);
+    }
+
+    #[test]
+    fn a_climber_levelling_off_below_the_other_does_not_alert() {
+        // i climbs at 2 m/s toward a level 40 m below j, reached in 10 s; j is level. Straight
+        // extrapolation would meet j at t = 30 s.
+        let r = Vec3::new(-400.0, 0.0, 60.0);
+        let v = Vec3::new(20.0, 0.0, -2.0);
+        assert!(PairGeometry::new(r, v, &TH).ta);
+        let intent = VerticalIntent {
+            vz_i: 2.0,
+            vz_j: 0.0,
+            level_i_s: 10.0,
+            level_j_s: Real::INFINITY,
+        };
+        let g = PairGeometry::with_intent(r, v, Some(&intent), &TH);
+        assert!((g.z_min_inside - 40.0).abs() < 1e-9);
+        assert!(!g.ta);
     }
 
     #[test]

@@ -3,12 +3,19 @@
 
 mod alert;
 mod cpa;
+mod daa;
+mod table;
 
-pub use alert::{AlertThresholds, PairGeometry, traffic_alert};
+pub use alert::{AlertThresholds, PairGeometry, VerticalIntent, traffic_alert};
 pub use cpa::{
     HorizontalCpa, closest_approach_within, horizontal_cpa, interval_within, modified_tau,
     time_to_coaltitude,
 };
+pub use daa::{
+    DaaAircraft, DaaError, DaaErrorKind, DaaPosition, DaaSnapshot, DaaTrace, LocalState, load_daa,
+    parse_daa,
+};
+pub use table::{DETECT_CSV_HEADER, DetectRow, daa_rows, scenario_rows, write_detect_csv};
 
 use crate::math::Vec3;
 

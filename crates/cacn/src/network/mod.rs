@@ -9,8 +9,9 @@ pub use weight::{COINCIDENT_RANGE_M, is_potential_threat, threat_weight};
 
 use std::collections::BTreeSet;
 
-use crate::detect::{AlertThresholds, PairGeometry};
-use crate::math::Vec3;
+use crate::detect::{AlertThresholds, PairGeometry, VerticalIntent};
+use crate::math::{Real, Vec3};
+use crate::motion::Uav;
 use crate::params::Params;
 
 /// The positions and velocities of every UAV at one moment; inactive (arrived) UAVs take no
@@ -23,9 +24,43 @@ pub struct Traffic {
     pub vel: Vec<Vec3>,
     /// Whether each UAV is still in the airspace.
     pub active: Vec<bool>,
+    /// Seconds until each UAV levels off at its commanded level (infinite in straight flight);
+    /// empty means every UAV flies straight. See [`crate::detect::VerticalIntent`].
+    pub level_s: Vec<Real>,
 }
 
 impl Traffic {
+    /// The traffic of `uavs` now, with their commanded levels.
+    pub fn from_uavs(uavs: &[Uav]) -> Self {
+        Self {
+            pos: uavs.iter().map(|u| u.pos).collect(),
+            vel: uavs.iter().map(Uav::velocity).collect(),
+            active: uavs.iter().map(Uav::is_active).collect(),
+            level_s: uavs.iter().map(Uav::time_to_level).collect(),
+        }
+    }
+
+    /// Updates UAV `k` after its plan changed.
+    pub fn refresh(&mut self, k: usize, uav: &Uav) {
+        self.pos[k] = uav.pos;
+        self.vel[k] = uav.velocity();
+        self.active[k] = uav.is_active();
+        if let Some(l) = self.level_s.get_mut(k) {
+            *l = uav.time_to_level();
+        }
+    }
+
+    /// The vertical intents of the pair (i, j).
+    pub fn intent(&self, i: usize, j: usize) -> VerticalIntent {
+        let level = |k: usize| self.level_s.get(k).copied().unwrap_or(Real::INFINITY);
+        VerticalIntent {
+            vz_i: self.vel[i].z,
+            vz_j: self.vel[j].z,
+            level_i_s: level(i),
+            level_j_s: level(j),
+        }
+    }
+
     /// Number of UAVs, active or not.
     pub fn len(&self) -> usize {
         self.pos.len()
@@ -36,9 +71,10 @@ impl Traffic {
         self.pos.is_empty()
     }
 
-    /// The detection quantities of the pair (i, j), relative to i.
+    /// The detection quantities of the pair (i, j), relative to i, with their commanded levels.
     pub fn geometry(&self, i: usize, j: usize, th: &AlertThresholds) -> PairGeometry {
-        PairGeometry::new(self.pos[j] - self.pos[i], self.vel[j] - self.vel[i], th)
+        let intent = self.intent(i, j);
+        PairGeometry::with_intent(self.pos[j] - self.pos[i], self.vel[j] - self.vel[i], Some(&intent), th)
     }
 }
 
@@ -58,7 +94,7 @@ pub fn pair_status(traffic: &Traffic, i: usize, j: usize, params: &Params) -> Pa
     let th = AlertThresholds::from_params(params);
     let r = traffic.pos[j] - traffic.pos[i];
     let v = traffic.vel[j] - traffic.vel[i];
-    let g = PairGeometry::new(r, v, &th);
+    let g = traffic.geometry(i, j, &th);
     let edge = g.ta || is_potential_threat(&g, r, v, params);
     PairStatus {
         ta: g.ta,

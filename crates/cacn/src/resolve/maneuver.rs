@@ -61,8 +61,10 @@ pub struct LevelConstraint {
     pub lo: Real,
     /// Its highest predicted altitude while horizontally close (m).
     pub hi: Real,
-    /// When it comes within the protected radius (s from now; 0 if it is already).
+    /// When it comes within the protected radius of k (s from now; 0 if it is already).
     pub t_in: Real,
+    /// When it leaves it again (s from now, at most the look-ahead).
+    pub t_out: Real,
 }
 
 /// The altitude UAV `u` will have `t` seconds from now: its planned vertical speed, stopped at
@@ -107,6 +109,7 @@ pub fn level_constraints(traffic: &Traffic, uavs: &[Uav], k: usize, params: &Par
             lo: za.min(zb),
             hi: za.max(zb),
             t_in,
+            t_out,
         });
     }
     out
@@ -143,17 +146,38 @@ pub fn target_altitude(z_k: Real, sense: Sense, constraints: &[LevelConstraint],
 pub struct PlannedCommand {
     /// The command.
     pub command: VerticalCommand,
-    /// Whether the target is reached before the first UAV in the way comes horizontally close,
-    /// within the pitch bound.
+    /// Whether the climb or descent stays clear of every constraining UAV on the way.
     pub reachable: bool,
+    /// How deep (m) the path still cuts into the protected zone of the worst constraining UAV;
+    /// 0 when reachable. Between two senses that cannot be flown cleanly, the shallower wins.
+    pub violation_m: Real,
+}
+
+/// How deep k's vertical path cuts into the protected zones of the constraints when k moves
+/// from `z_k` toward `target` at `rate`: for each constraint, k's altitude range during the
+/// time the other UAV is horizontally close must lie wholly above its top plus the gap or
+/// wholly below its bottom minus the gap.
+fn path_violation(z_k: Real, target: Real, rate: Real, constraints: &[LevelConstraint], gap: Real) -> Real {
+    let dz = target - z_k;
+    let at = |t: Real| z_k + dz.signum() * (rate * t).min(dz.abs());
+    constraints
+        .iter()
+        .map(|c| {
+            let (za, zb) = (at(c.t_in), at(c.t_out));
+            let (a, b) = (za.min(zb), za.max(zb));
+            let (lo, hi) = (c.lo - gap, c.hi + gap);
+            if b <= lo || a >= hi { 0.0 } else { (b - lo).min(hi - a) }
+        })
+        .fold(0.0, Real::max)
 }
 
 /// The vertical command for UAV `k` with sense `s` (spec §6).
 ///
-/// The rate is (z* − z_k)/max(t, Δt), where t is the earliest time a UAV in the way comes
-/// within the protected radius. The spec writes t_cpa; for a head-on pair the two differ by
-/// S/closure, but for UAVs converging slowly on near-parallel tracks the separation is lost
-/// long before the closest approach, which a target reached only at t_cpa would not prevent.
+/// The spec's rate is (z* − z_k)/max(t_cpa, Δt). It is kept when it clears every UAV on the
+/// way; otherwise the gentlest faster rate that does, up to the pitch bound. For a head-on
+/// pair the two coincide, but for UAVs converging slowly on near-parallel tracks, or a level
+/// to be crossed before another UAV arrives, the separation is lost long before the closest
+/// approach, which a target reached only at t_cpa would not prevent.
 ///
 /// Returns `None` when the sense is blocked by the floor or the ceiling.
 pub fn vertical_command(
@@ -170,24 +194,32 @@ pub fn vertical_command(
     let z_k = uav.pos.z;
     let target_z = target_altitude(z_k, sense, &constraints, params)?;
     let gap = params.margin * params.separation_m;
-    let (path_lo, path_hi) = (z_k.min(target_z), z_k.max(target_z));
-    let t_need = constraints
-        .iter()
-        .filter(|c| c.hi + gap > path_lo && c.lo - gap < path_hi)
-        .map(|c| c.t_in)
-        .fold(Real::INFINITY, Real::min);
-    let t_need = if t_need.is_finite() { t_need } else { params.t_net() };
     let max_rate = uav.speed * params.pitch_max_rad.sin();
-    let needed = (target_z - z_k).abs() / t_need.max(params.step_s);
+    let th = AlertThresholds::from_params(params);
+    let t_cpa = intruder.map_or(0.0, |j| traffic.geometry(k, j, &th).cpa.t_cpa);
+    let spec_rate = ((target_z - z_k).abs() / t_cpa.max(params.step_s)).clamp(1e-3, max_rate);
+    let mut rates = vec![spec_rate];
+    rates.extend([0.125, 0.25, 0.5, 0.75, 1.0].map(|f| f * max_rate).into_iter().filter(|&r| r > spec_rate));
+    let mut best = (Real::INFINITY, spec_rate);
+    for &rate in &rates {
+        let v = path_violation(z_k, target_z, rate, &constraints, gap);
+        if v < best.0 - 1e-9 {
+            best = (v, rate);
+        }
+        if v <= 0.0 {
+            break;
+        }
+    }
     Some(PlannedCommand {
         command: VerticalCommand {
             sense,
             target_z,
-            rate_mps: needed.clamp(1e-3, max_rate),
+            rate_mps: best.1,
             intruder,
             issued_at: t,
         },
-        reachable: needed <= max_rate * (1.0 + 1e-9),
+        reachable: best.0 <= 0.0,
+        violation_m: best.0,
     })
 }
 
@@ -225,11 +257,8 @@ pub fn may_return(traffic: &Traffic, network: &ThreatNetwork, uavs: &[Uav], k: u
     let mut trial = uav.clone();
     trial.mode = Mode::Return;
     trial.plan_step(params);
-    let v_return = trial.velocity();
+    let mut after = traffic.clone();
+    after.refresh(k, &trial);
     let th = AlertThresholds::from_params(params);
-    (0..traffic.len()).all(|j| {
-        j == k
-            || !traffic.active[j]
-            || !PairGeometry::new(traffic.pos[j] - traffic.pos[k], traffic.vel[j] - v_return, &th).ta
-    })
+    (0..traffic.len()).all(|j| j == k || !traffic.active[j] || !after.geometry(k, j, &th).ta)
 }

@@ -86,7 +86,7 @@ impl<'a> StepContext<'a> {
         uav.mode = Mode::Avoid;
         uav.command = Some(cmd);
         uav.plan_step(self.params);
-        self.traffic.vel[k] = uav.velocity();
+        self.traffic.refresh(k, uav);
         self.network.update_node(self.traffic, k, self.params);
         self.events.push(Event {
             t: self.t,

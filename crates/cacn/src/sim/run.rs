@@ -67,11 +67,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
             u.plan_step(params);
         }
         let clock = Instant::now();
-        let mut traffic = Traffic {
-            pos: uavs.iter().map(|u| u.pos).collect(),
-            vel: uavs.iter().map(Uav::velocity).collect(),
-            active: uavs.iter().map(Uav::is_active).collect(),
-        };
+        let mut traffic = Traffic::from_uavs(&uavs);
         let mut network = ThreatNetwork::build(&traffic, params);
         detect_s += clock.elapsed().as_secs_f64();
 
@@ -113,7 +109,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         for &k in &returning {
             uavs[k].mode = Mode::Return;
             uavs[k].plan_step(params);
-            traffic.vel[k] = uavs[k].velocity();
+            traffic.refresh(k, &uavs[k]);
             events.push(Event {
                 t,
                 kind: EventKind::Return { uav: k },
