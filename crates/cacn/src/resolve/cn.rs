@@ -77,14 +77,21 @@ impl Resolver for CnResolver {
     }
 }
 
-/// A UAV chosen again while avoiding keeps its sense when that sense can still be flown in
-/// time, with a target recomputed for the traffic now: as in TCAS, a sense is reversed only
-/// when it cannot resolve. Without this, a key UAV chosen at consecutive steps flaps between climb and descend.
+/// A UAV chosen again while avoiding keeps its sense, with a target recomputed for the traffic
+/// now, unless that sense can no longer be flown cleanly and the opposite one can: as in TCAS,
+/// a sense is reversed only when the reversal resolves what the current sense cannot. Without
+/// this, a key UAV chosen at consecutive steps flaps between climb and descend.
 fn keep_sense_command(ctx: &StepContext<'_>, k: usize) -> Option<VerticalCommand> {
     let uav = &ctx.uavs[k];
     let previous = uav.command.filter(|_| uav.mode == Mode::Avoid)?;
     let intruder = most_urgent_intruder(ctx.traffic, ctx.network, k, ctx.params).map(|(j, _)| j);
-    vertical_command(ctx.traffic, ctx.uavs, k, intruder, previous.sense, ctx.t, ctx.params)
-        .filter(|p| p.reachable)
-        .map(|p| p.command)
+    let plan = |sense| vertical_command(ctx.traffic, ctx.uavs, k, intruder, sense, ctx.t, ctx.params);
+    let kept = plan(previous.sense)?;
+    if kept.reachable {
+        return Some(kept.command);
+    }
+    match plan(previous.sense.opposite()) {
+        Some(reversal) if reversal.reachable => None,
+        _ => Some(kept.command),
+    }
 }
