@@ -255,9 +255,9 @@ mod tests {
     #[test]
     fn an_episode_spanning_steps_counts_once_with_its_duration() {
         let mut m = SeparationMonitor::new(35.0);
-        // Relative speed 20 m/s along x with 0 offset: inside for 3.5 s.
+        // Relative speed 20 m/s along x with 0 offset: inside 35 m from t = 3.25 s to 6.75 s.
         let mut xi = -50.0;
-        for k in 0..6 {
+        for k in 0..8 {
             let from = [Vec3::new(xi, 0.0, 0.0), Vec3::new(-xi, 0.0, 0.0)];
             let to = [Vec3::new(xi + 10.0, 0.0, 0.0), Vec3::new(-xi - 10.0, 0.0, 0.0)];
             m.step(k as f64, 1.0, &from, &to, &[true, true]);

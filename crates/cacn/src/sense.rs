@@ -258,3 +258,71 @@ fn band_edge_command(uav: &Uav, intruder: Option<usize>, t: Real, params: &Param
         issued_at: t,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+    use crate::motion::Uav;
+
+    /// Key UAV 0 at 100 m meets UAV 1 head-on; UAVs 2..7 are far away in the collision space,
+    /// `below` of them lower than UAV 0 and the rest higher, so the network terms tie and the
+    /// count of intruders in each direction (eq. 15) decides.
+    fn setup(below: usize, above: usize, z0: f64, params: &Params) -> (Vec<Uav>, Traffic, ThreatNetwork) {
+        let mut uavs = vec![
+            Uav::new(Vec3::new(0.0, 0.0, z0), Vec3::new(3000.0, 0.0, z0), 10.0, params),
+            Uav::new(Vec3::new(900.0, 0.0, z0), Vec3::new(-2000.0, 0.0, z0), 10.0, params),
+        ];
+        for i in 0..below + above {
+            let z = if i < below { z0 - 20.0 - i as f64 } else { z0 + 20.0 + i as f64 };
+            let x = 50_000.0 + 1000.0 * i as f64;
+            uavs.push(Uav::new(Vec3::new(x, 9000.0, z), Vec3::new(x, 12000.0, z), 10.0, params));
+        }
+        let traffic = Traffic::from_uavs(&uavs);
+        let network = ThreatNetwork::build(&traffic, params);
+        (uavs, traffic, network)
+    }
+
+    #[test]
+    fn the_papers_example_two_below_three_above_descends() {
+        let p = Params::default();
+        let (uavs, traffic, network) = setup(2, 3, 100.0, &p);
+        assert!(network.alerts.contains(&(0, 1)));
+        let space: Vec<usize> = (0..uavs.len()).collect();
+        let d = select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p);
+        assert_eq!(d.sense, Sense::Descend);
+        let [climb, descend] = d.evaluations;
+        assert!((climb.intruders - 3.0 / 6.0).abs() < 1e-12);
+        assert!((descend.intruders - 2.0 / 6.0).abs() < 1e-12);
+        assert!(descend.objective < climb.objective);
+        assert!(d.command.target_z <= 100.0 - p.margin * p.separation_m + 1e-9);
+    }
+
+    #[test]
+    fn three_below_two_above_climbs() {
+        let p = Params::default();
+        let (uavs, traffic, network) = setup(3, 2, 100.0, &p);
+        let space: Vec<usize> = (0..uavs.len()).collect();
+        assert_eq!(select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p).sense, Sense::Climb);
+    }
+
+    #[test]
+    fn a_uav_at_the_floor_never_descends() {
+        let p = Params {
+            min_altitude_m: 100.0,
+            ..Params::default()
+        };
+        let (uavs, traffic, network) = setup(2, 3, 100.0, &p);
+        let space: Vec<usize> = (0..uavs.len()).collect();
+        let d = select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p);
+        assert_eq!(d.sense, Sense::Climb);
+        assert!(d.evaluations[1].command.is_none());
+        assert!(d.command.target_z >= 100.0 + p.margin * p.separation_m - 1e-9);
+    }
+
+    #[test]
+    fn normalisation_handles_zero_over_zero() {
+        assert_eq!(normalised(0.0, 0.0), (0.0, 0.0));
+        assert_eq!(normalised(2.0, 1.0), (1.0, 0.5));
+    }
+}

@@ -254,3 +254,51 @@ mod tests {
         assert!(weighted[1] < weighted[0]);
     }
 }
+
+#[cfg(test)]
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A connected graph: a random tree on `n` nodes plus extra random edges.
+    fn connected_graph() -> impl Strategy<Value = Graph> {
+        (2usize..18).prop_flat_map(|n| {
+            (
+                Just(n),
+                proptest::collection::vec(any::<u32>(), n - 1),
+                proptest::collection::vec((0..n, 0..n), 0..2 * n),
+            )
+                .prop_map(|(n, parents, extra)| {
+                    let mut g = Graph::with_nodes(n);
+                    for (i, p) in parents.iter().enumerate() {
+                        let child = i + 1;
+                        g.add_edge(child, (*p as usize) % child, 1.0);
+                    }
+                    for (a, b) in extra {
+                        g.add_edge(a, b, 1.0);
+                    }
+                    g
+                })
+        })
+    }
+
+    proptest! {
+        /// The O(n²) update rule gives exactly the distances of the contracted graph.
+        #[test]
+        fn update_rule_equals_bruteforce(g in connected_graph()) {
+            let fast = contraction_importance(&g);
+            let slow = contraction_importance_bruteforce(&g);
+            for (a, b) in fast.iter().zip(&slow) {
+                prop_assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+            }
+        }
+
+        /// Importance lies in [0, 1).
+        #[test]
+        fn importance_is_a_fraction(g in connected_graph()) {
+            for im in contraction_importance(&g) {
+                prop_assert!((0.0..1.0).contains(&im), "{im}");
+            }
+        }
+    }
+}
