@@ -1,5 +1,6 @@
 //! `cacn run SCENARIO`: fly a scenario with a resolution method and write the output folder.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
@@ -56,12 +57,19 @@ pub fn execute(scenario: &Scenario, method: &str, seed: Option<u64>, out: Option
     let dir = out.unwrap_or_else(|| default_out_dir(scenario.display_name(), method));
     let mut written = cacn::output::write_run_files(&run, &dir).map_err(|e| io_error(&dir, e))?;
     written.extend(write_plots(&run, &dir)?);
-    print_summary(&run);
-    println!("wrote {}", dir.display());
-    for p in written {
-        println!("  {}", p.display());
+    let mut out = std::io::stdout().lock();
+    let printed = print_summary(&run, &mut out).and_then(|()| {
+        writeln!(out, "wrote {}", dir.display())?;
+        for p in &written {
+            writeln!(out, "  {}", p.display())?;
+        }
+        out.flush()
+    });
+    match printed {
+        // A reader that stops early (`cacn demo | head`) is not an error.
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(CliError::other(format!("stdout: {e}"))),
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 /// `cacn-out/NAME-METHOD`, with the name made safe for a file system.
@@ -73,15 +81,16 @@ fn default_out_dir(name: &str, method: &str) -> PathBuf {
     Path::new("cacn-out").join(format!("{safe}-{method}"))
 }
 
-fn write_plots(_run: &RunResult, _dir: &Path) -> Result<Vec<PathBuf>, CliError> {
-    Ok(Vec::new())
+/// The SVG plots of the run (trajectories, altitude, separation, network at the first alert).
+fn write_plots(run: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, CliError> {
+    cacn::plot::write_run_plots(run, dir).map_err(|e| CliError::other(format!("plotting: {e}")))
 }
 
 /// The short summary table on stdout.
-fn print_summary(run: &RunResult) {
+fn print_summary(run: &RunResult, out: &mut impl Write) -> std::io::Result<()> {
     let s = &run.summary;
     let fmt_opt = |x: Option<f64>, d: usize| x.map_or("-".to_string(), |v| format!("{v:.d$}"));
-    println!("scenario {}  method {}", s.scenario, s.method);
+    writeln!(out, "scenario {}  method {}", s.scenario, s.method)?;
     let rows: Vec<(&str, String)> = vec![
         ("UAVs arrived", format!("{}/{}", s.arrived, s.uav_count)),
         ("simulated time (s)", format!("{:.1}", s.sim_time_s)),
@@ -96,29 +105,31 @@ fn print_summary(run: &RunResult) {
         ("compute (ms)", format!("{:.2}", s.compute_s * 1e3)),
     ];
     for (k, v) in rows {
-        println!("  {k:<28}{v:>12}");
+        writeln!(out, "  {k:<28}{v:>12}")?;
     }
     let mut first_ta = None;
     for e in &run.events {
         match &e.kind {
             EventKind::Ta { pair } if first_ta.is_none() => {
                 first_ta = Some(*pair);
-                println!("  first TA at t={:.0}s: {} with {}", e.t, run.ids[pair.0], run.ids[pair.1]);
+                writeln!(out, "  first TA at t={:.0}s: {} with {}", e.t, run.ids[pair.0], run.ids[pair.1])?;
             }
             EventKind::KeyNode { uav, .. } if first_ta.is_some() => {
                 let sense = run.events.iter().find_map(|m| match &m.kind {
                     EventKind::Maneuver { uav: u, sense, .. } if *u == *uav && m.t == e.t => Some(sense.as_str()),
                     _ => None,
                 });
-                println!(
+                writeln!(
+                    out,
                     "  first key node at t={:.0}s: {} ({})",
                     e.t,
                     run.ids[*uav],
                     sense.unwrap_or("command unchanged")
-                );
+                )?;
                 break;
             }
             _ => {}
         }
     }
+    Ok(())
 }

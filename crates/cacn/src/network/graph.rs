@@ -64,7 +64,8 @@ impl Graph {
 
     /// Strength s_a = Σ_j ω_aj.
     pub fn strength(&self, a: usize) -> Real {
-        self.adj[a].iter().map(|&(_, w)| w).sum()
+        // `+ 0.0` turns the −0.0 that an empty f64 sum yields into 0.0.
+        self.adj[a].iter().map(|&(_, w)| w).sum::<Real>() + 0.0
     }
 
     /// Every edge once, as (a, b, w) with a < b.

@@ -70,9 +70,9 @@ impl Resolver for CnResolver {
             let command = keep_sense_command(ctx, k).unwrap_or_else(|| {
                 select_sense(ctx.traffic, ctx.network, ctx.uavs, k, &space, ctx.t, ctx.params).command
             });
+            ctx.record_key_node(k, self.method.as_str(), &space);
             ctx.command(k, command);
-            let method = self.method.as_str();
-            ctx.record_key_node(k, method, &space);
+            ctx.record_residual_threat(k);
         }
     }
 }

@@ -3,10 +3,18 @@
 
 mod cn;
 pub mod maneuver;
+mod mvp;
+mod mvp3d;
 mod none;
+mod orca;
+mod tcas;
 
 pub use cn::CnResolver;
+pub use mvp::{MvpResolver, VerticalCorrection, VerticalShare, vertical_corrections, vertical_share};
+pub use mvp3d::{Mvp3dResolver, horizontal_correction};
 pub use none::NoResolution;
+pub use orca::{OrcaResolver, VerticalHalfLine, choose_vertical_speed, orca_half_line, vertical_velocity_obstacle};
+pub use tcas::{Encounter, TcasResolver, choose_sense};
 
 use crate::math::Real;
 use crate::motion::{Mode, Uav, VerticalCommand};
@@ -70,6 +78,12 @@ impl<'a> StepContext<'a> {
         }
     }
 
+    /// Logs the residual threat factor around key node `k`; call after commanding it (eq. 20
+    /// measures the threat left after the manoeuvre).
+    pub fn record_residual_threat(&mut self, k: usize) {
+        self.rtf_samples.push(residual_threat(self.traffic, k, self.params.rtf_radius()));
+    }
+
     /// Puts UAV `k` on `cmd`: re-plans its step, updates the traffic and the network, logs a
     /// `maneuver` event. A command equal to the one in force (same sense, target within 1 m)
     /// is kept and not logged again, so a persisting alert does not inflate the count.
@@ -98,10 +112,9 @@ impl<'a> StepContext<'a> {
         });
     }
 
-    /// Logs the choice of key node `k` in `space` and its residual threat factor.
+    /// Logs the choice of key node `k` in `space`; call before commanding it.
     pub fn record_key_node(&mut self, k: usize, method: &str, space: &[usize]) {
         self.key_nodes.push(k);
-        self.rtf_samples.push(residual_threat(self.traffic, k, self.params.rtf_radius()));
         self.events.push(Event {
             t: self.t,
             kind: EventKind::KeyNode {
@@ -134,7 +147,17 @@ pub fn residual_threat(traffic: &Traffic, k: usize, radius: Real) -> Real {
 }
 
 /// The names `--method` accepts.
-pub const METHODS: &[&str] = &["contraction", "degree", "random", "contraction-weighted", "none"];
+pub const METHODS: &[&str] = &[
+    "contraction",
+    "degree",
+    "random",
+    "contraction-weighted",
+    "none",
+    "mvp",
+    "mvp3d",
+    "tcas",
+    "orca",
+];
 
 /// An unknown `--method` name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -152,6 +175,10 @@ pub fn resolver_by_name(name: &str, seed: u64) -> Result<Box<dyn Resolver>, Unkn
         "random" => KeyNodeMethod::Random,
         "contraction-weighted" => KeyNodeMethod::ContractionWeighted,
         "none" => return Ok(Box::new(NoResolution)),
+        "mvp" => return Ok(Box::new(MvpResolver)),
+        "mvp3d" => return Ok(Box::new(Mvp3dResolver::new())),
+        "tcas" => return Ok(Box::new(TcasResolver)),
+        "orca" => return Ok(Box::new(OrcaResolver)),
         _ => {
             return Err(UnknownMethod {
                 name: name.to_string(),
