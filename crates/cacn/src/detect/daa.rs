@@ -39,6 +39,7 @@
 //! column, an unknown unit or one of the wrong kind, a row with the wrong number of fields, a
 //! field that is not a finite number, a latitude beyond ±90°.
 
+use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
 
@@ -216,20 +217,28 @@ impl fmt::Display for DaaErrorKind {
             Self::NoHeader => f.write_str("no header line naming the columns"),
             Self::MissingColumn(c) => write!(f, "missing column `{c}`"),
             Self::DuplicateColumn(c) => write!(f, "column `{c}` given twice"),
-            Self::MixedPositions => {
-                f.write_str("both geographic (lat/lon/alt) and Euclidean (sx/sy/sz) position columns")
+            Self::MixedPositions => f.write_str(
+                "both geographic (lat/lon/alt) and Euclidean (sx/sy/sz) position columns",
+            ),
+            Self::UnknownUnit { column, unit } => {
+                write!(f, "column `{column}`: unknown unit `{unit}`")
             }
-            Self::UnknownUnit { column, unit } => write!(f, "column `{column}`: unknown unit `{unit}`"),
             Self::WrongUnit {
                 column,
                 unit,
                 expected,
             } => write!(f, "column `{column}`: unit `{unit}` is not {expected}"),
             Self::UnitCount { expected, found } => {
-                write!(f, "units line has {found} fields, the header names {expected} columns")
+                write!(
+                    f,
+                    "units line has {found} fields, the header names {expected} columns"
+                )
             }
             Self::FieldCount { expected, found } => {
-                write!(f, "row has {found} fields, the header names {expected} columns")
+                write!(
+                    f,
+                    "row has {found} fields, the header names {expected} columns"
+                )
             }
             Self::NotANumber { column, value } => {
                 write!(f, "column `{column}`: `{value}` is not a finite number")
@@ -289,7 +298,11 @@ const NMI: Real = 1852.0;
 /// The unit named `s` (brackets and case ignored), `Ok(None)` for "unspecified" (the
 /// column's default), `Err(())` when unknown.
 fn parse_unit(s: &str) -> Result<Option<Unit>, ()> {
-    let inner = s.trim().trim_start_matches('[').trim_end_matches(']').trim();
+    let inner = s
+        .trim()
+        .trim_start_matches('[')
+        .trim_end_matches(']')
+        .trim();
     let u = |dim, factor| Ok(Some(Unit { dim, factor }));
     match inner.to_ascii_lowercase().as_str() {
         "unspecified" | "internal" => Ok(None),
@@ -317,9 +330,8 @@ fn parse_unit(s: &str) -> Result<Option<Unit>, ()> {
         "ms" => u(Dim::Time, 0.001),
         "min" | "minute" | "minutes" => u(Dim::Time, 60.0),
         "h" | "hr" | "hour" | "hours" => u(Dim::Time, 3600.0),
-        "deg/s" | "degree/s" | "rad/s" | "deg/s^2" | "rad/s^2" | "m/s^2" | "ft/s^2" | "g" | "hz" => {
-            u(Dim::Other, 1.0)
-        }
+        "deg/s" | "degree/s" | "rad/s" | "deg/s^2" | "rad/s^2" | "m/s^2" | "ft/s^2" | "g"
+        | "hz" => u(Dim::Other, 1.0),
         _ => Err(()),
     }
 }
@@ -387,6 +399,8 @@ struct Layout {
     units: Vec<Option<Unit>>,
     geographic: bool,
     polar: bool,
+    /// The column of the vertical position: `alt` or `sz`.
+    z: Role,
 }
 
 impl Layout {
@@ -406,17 +420,29 @@ impl Layout {
             }
         }
         let has = |r: Role| index[r as usize].is_some();
-        let geographic = has(Role::Lat) || has(Role::Lon) || has(Role::Alt);
-        let euclidean = has(Role::Sx) || has(Role::Sy) || has(Role::Sz);
+        // As DAIDALUS: geographic iff a latitude or longitude column, polar iff a track
+        // column; the vertical position is `alt` or `sz`, whichever the frame's is if both.
+        let geographic = has(Role::Lat) || has(Role::Lon);
+        let euclidean = has(Role::Sx) || has(Role::Sy);
         if geographic && euclidean {
             return Err(DaaError::at(line, DaaErrorKind::MixedPositions));
         }
-        let polar = has(Role::Trk) || has(Role::Gs);
+        let polar = has(Role::Trk);
+        let (z_own, z_other, z_name) = if euclidean {
+            (Role::Sz, Role::Alt, "sz")
+        } else {
+            (Role::Alt, Role::Sz, "alt")
+        };
+        let z = if has(z_own) || !has(z_other) {
+            z_own
+        } else {
+            z_other
+        };
         let mut required = vec![(Role::Name, "NAME")];
         if euclidean {
-            required.extend([(Role::Sx, "sx"), (Role::Sy, "sy"), (Role::Sz, "sz")]);
+            required.extend([(Role::Sx, "sx"), (Role::Sy, "sy"), (z, z_name)]);
         } else {
-            required.extend([(Role::Lat, "lat"), (Role::Lon, "lon"), (Role::Alt, "alt")]);
+            required.extend([(Role::Lat, "lat"), (Role::Lon, "lon"), (z, z_name)]);
         }
         if polar {
             required.extend([(Role::Trk, "trk"), (Role::Gs, "gs"), (Role::Vz, "vs")]);
@@ -433,6 +459,7 @@ impl Layout {
             units: vec![None; n],
             geographic: !euclidean,
             polar,
+            z,
         })
     }
 
@@ -507,7 +534,11 @@ impl Layout {
         };
         let unit = self.units[i].unwrap_or(role.unit().1);
         let v = raw * unit.factor;
-        if v.is_finite() { Ok(v) } else { Err(not_a_number()) }
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(not_a_number())
+        }
     }
 }
 
@@ -568,10 +599,11 @@ pub fn parse_daa(text: &str) -> Result<DaaTrace, DaaError> {
     let mut parameters = Vec::new();
     let mut layout: Option<Layout> = None;
     let mut units_seen = false;
-    let mut names: Vec<String> = Vec::new();
+    let mut names: HashMap<String, usize> = HashMap::new();
     let mut rows: Vec<(Real, usize, DaaAircraft)> = Vec::new();
     let mut previous_name: Option<String> = None;
 
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     for (k, raw) in text.lines().enumerate() {
         let line = k + 1;
         let content = raw.split('#').next().unwrap_or("").trim();
@@ -583,7 +615,10 @@ pub fn parse_daa(text: &str) -> Result<DaaTrace, DaaError> {
                 parameters.push((key.trim().to_ascii_lowercase(), value.trim().to_string()));
                 continue;
             }
-            let headings = fields(content).iter().map(|h| h.to_ascii_lowercase()).collect();
+            let headings = fields(content)
+                .iter()
+                .map(|h| h.to_ascii_lowercase())
+                .collect();
             layout = Some(Layout::from_header(headings, line)?);
             continue;
         };
@@ -625,7 +660,7 @@ fn read_row(
     fs: &[&str],
     line: usize,
     previous_name: &mut Option<String>,
-    names: &mut Vec<String>,
+    names: &mut HashMap<String, usize>,
 ) -> Result<(Real, usize, DaaAircraft), DaaError> {
     let name_field = lay.col(Role::Name).map_or("", |i| fs[i]);
     let name = if name_field == "\"" {
@@ -636,13 +671,8 @@ fn read_row(
         name_field.to_string()
     };
     *previous_name = Some(name.clone());
-    let order = match names.iter().position(|n| *n == name) {
-        Some(i) => i,
-        None => {
-            names.push(name.clone());
-            names.len() - 1
-        }
-    };
+    let next = names.len();
+    let order = *names.entry(name.clone()).or_insert(next);
     let v = |role| lay.value(fs, role, line);
     let t = if lay.col(Role::Clock).is_some() {
         v(Role::Clock)?
@@ -654,9 +684,9 @@ fn read_row(
         if lat.abs() > 90.0 {
             return Err(DaaError::at(line, DaaErrorKind::LatitudeOutOfRange(lat)));
         }
-        DaaPosition::Geodetic(GeoPoint::new(lat, v(Role::Lon)?, v(Role::Alt)?))
+        DaaPosition::Geodetic(GeoPoint::new(lat, v(Role::Lon)?, v(lay.z)?))
     } else {
-        DaaPosition::Euclidean(Vec3::new(v(Role::Sx)?, v(Role::Sy)?, v(Role::Sz)?))
+        DaaPosition::Euclidean(Vec3::new(v(Role::Sx)?, v(Role::Sy)?, v(lay.z)?))
     };
     let velocity = if lay.polar {
         let (s, c) = v(Role::Trk)?.to_radians().sin_cos();
@@ -780,7 +810,10 @@ mod tests {
         let trace = parse_daa(text).unwrap();
         assert!(!trace.geographic);
         let a = &trace.snapshots[0].aircraft[1];
-        assert_eq!(a.position, DaaPosition::Euclidean(Vec3::new(1852.0, 3704.0, 11000.0 * 0.3048)));
+        assert_eq!(
+            a.position,
+            DaaPosition::Euclidean(Vec3::new(1852.0, 3704.0, 11000.0 * 0.3048))
+        );
         assert!(close(a.velocity.x, -100.0 * KNOT) && close(a.velocity.z, -500.0 * FPM));
     }
 
@@ -793,7 +826,10 @@ mod tests {
         let s = &trace.snapshots[0];
         assert_eq!(s.t_s, 1.5);
         let a = &s.aircraft[0];
-        assert_eq!(a.position, DaaPosition::Euclidean(Vec3::new(1.0, 2000.0, 3.0)));
+        assert_eq!(
+            a.position,
+            DaaPosition::Euclidean(Vec3::new(1.0, 2000.0, 3.0))
+        );
         assert!(a.velocity.x.abs() < 1e-12 && close(a.velocity.y, 10.0) && a.velocity.z == 1.0);
     }
 
@@ -836,7 +872,10 @@ mod tests {
             own 0 0 0 0 0 0 01:00:02.5\n\
             \" 1 0 0 0 0 0 01:00:03.5\n";
         let trace = parse_daa(text).unwrap();
-        assert_eq!(trace.parameters, vec![("filetype".to_string(), "history".to_string())]);
+        assert_eq!(
+            trace.parameters,
+            vec![("filetype".to_string(), "history".to_string())]
+        );
         assert_eq!(trace.snapshots.len(), 2);
         assert_eq!(trace.snapshots[0].t_s, 3602.5);
         assert_eq!(trace.snapshots[1].aircraft[0].name, "own");
@@ -859,7 +898,10 @@ mod tests {
             .iter()
             .map(|s| s.aircraft.iter().map(|a| a.name.as_str()).collect())
             .collect();
-        assert_eq!(names, vec![vec!["own"], vec!["own", "intr", "third"], vec!["intr"]]);
+        assert_eq!(
+            names,
+            vec![vec!["own"], vec!["own", "intr", "third"], vec!["intr"]]
+        );
         // The later row of `own` at t = 1 replaced the earlier one.
         assert_eq!(trace.snapshots[1].aircraft[0].line, 5);
     }
@@ -875,27 +917,47 @@ mod tests {
         assert!(local[0].position.truncate().length() < 1e-9);
         assert_eq!(local[0].position.z, 0.0);
         // 0.01° of arc on the DAIDALUS sphere is 0.6 nmi = 1111.2 m (shortened by R sin(s/R)).
-        assert!((local[1].position.y - 1111.2).abs() < 1e-3, "{}", local[1].position);
+        assert!(
+            (local[1].position.y - 1111.2).abs() < 1e-3,
+            "{}",
+            local[1].position
+        );
         assert_eq!(local[1].position.z, 100.0);
-        assert!((local[1].velocity - Vec3::new(0.0, -50.0, -1.0)).length() < 1e-9);
+        // The local north at the intruder is tilted by 0.01° from the ownship's: cos 0.01° ≈ 1 − 1.5e-8.
+        assert!((local[1].velocity - Vec3::new(0.0, -50.0, -1.0)).length() < 1e-5);
     }
 
     #[test]
     fn unknown_unit_names_its_line() {
-        let e = err("NAME sx sy sz vx vy vz time\n[none] [m] [m] [furlong] [m/s] [m/s] [m/s] [s]\n");
+        let e =
+            err("NAME sx sy sz vx vy vz time\n[none] [m] [m] [furlong] [m/s] [m/s] [m/s] [s]\n");
         assert_eq!(e.line, Some(2));
-        assert!(matches!(e.kind, DaaErrorKind::UnknownUnit { ref column, ref unit } if column == "sz" && unit == "[furlong]"));
-        assert_eq!(e.to_string(), "line 2: column `sz`: unknown unit `[furlong]`");
+        assert!(
+            matches!(e.kind, DaaErrorKind::UnknownUnit { ref column, ref unit } if column == "sz" && unit == "[furlong]")
+        );
+        assert_eq!(
+            e.to_string(),
+            "line 2: column `sz`: unknown unit `[furlong]`"
+        );
         // Also on a column that is otherwise ignored.
-        let e = err("NAME sx sy sz vx vy vz time extra\n[none] [m] [m] [m] [m/s] [m/s] [m/s] [s] [parsec]\n");
+        let e = err(
+            "NAME sx sy sz vx vy vz time extra\n[none] [m] [m] [m] [m/s] [m/s] [m/s] [s] [parsec]\n",
+        );
         assert_eq!(e.line, Some(2));
     }
 
     #[test]
     fn unit_of_the_wrong_kind_is_an_error() {
-        let e = err("NAME lat lon alt trk gs vs time\n[none] [deg] [deg] [ft] [ft] [knot] [fpm] [s]\n");
+        let e =
+            err("NAME lat lon alt trk gs vs time\n[none] [deg] [deg] [ft] [ft] [knot] [fpm] [s]\n");
         assert_eq!(e.line, Some(2));
-        assert!(matches!(e.kind, DaaErrorKind::WrongUnit { expected: "an angle", .. }));
+        assert!(matches!(
+            e.kind,
+            DaaErrorKind::WrongUnit {
+                expected: "an angle",
+                ..
+            }
+        ));
     }
 
     #[test]
@@ -903,7 +965,13 @@ mod tests {
         let head = "NAME sx sy sz vx vy vz time\n[none] [m] [m] [m] [m/s] [m/s] [m/s] [s]\n";
         let e = err(&format!("{head}a 0 0 0 0 0 0 0\n\nb 0 0 0 0 0 0\n"));
         assert_eq!(e.line, Some(5));
-        assert_eq!(e.kind, DaaErrorKind::FieldCount { expected: 8, found: 7 });
+        assert_eq!(
+            e.kind,
+            DaaErrorKind::FieldCount {
+                expected: 8,
+                found: 7
+            }
+        );
         let e = err(&format!("{head}a 0 0 0 0 0 0 0 9\n"));
         assert_eq!(e.line, Some(3));
     }
@@ -914,7 +982,10 @@ mod tests {
         for bad in ["abc", "1.2.3", "NaN", "inf", "1e999"] {
             let e = err(&format!("{head}a 0 0 0 0 {bad} 0 0\n"));
             assert_eq!(e.line, Some(2), "{bad}");
-            assert!(matches!(e.kind, DaaErrorKind::NotANumber { ref column, .. } if column == "vy"), "{bad}");
+            assert!(
+                matches!(e.kind, DaaErrorKind::NotANumber { ref column, .. } if column == "vy"),
+                "{bad}"
+            );
         }
     }
 
@@ -922,15 +993,67 @@ mod tests {
     fn structural_errors() {
         assert_eq!(err("").kind, DaaErrorKind::NoHeader);
         assert_eq!(err("# only a comment\nk = v\n").line, None);
-        assert_eq!(err("NAME lat lon vx vy vz time\n").kind, DaaErrorKind::MissingColumn("alt"));
-        assert_eq!(err("NAME sx sy sz trk vs time\n").kind, DaaErrorKind::MissingColumn("gs"));
-        assert_eq!(err("NAME lat lon alt sx vx vy vz\n").kind, DaaErrorKind::MixedPositions);
-        assert!(matches!(err("NAME sx sx sy sz vx vy vz\n").kind, DaaErrorKind::DuplicateColumn(_)));
+        assert_eq!(
+            err("NAME lat lon vx vy vz time\n").kind,
+            DaaErrorKind::MissingColumn("alt")
+        );
+        assert_eq!(
+            err("NAME sx sy sz trk vs time\n").kind,
+            DaaErrorKind::MissingColumn("gs")
+        );
+        assert_eq!(
+            err("NAME sx sy vx vy vz time\n").kind,
+            DaaErrorKind::MissingColumn("sz")
+        );
+        assert_eq!(
+            err("NAME lat lon alt sx vx vy vz\n").kind,
+            DaaErrorKind::MixedPositions
+        );
+        assert!(matches!(
+            err("NAME sx sx sy sz vx vy vz\n").kind,
+            DaaErrorKind::DuplicateColumn(_)
+        ));
         let e = err("NAME lat lon alt vx vy vz\nx 91 0 0 0 0 0\n");
-        assert_eq!((e.line, e.kind), (Some(2), DaaErrorKind::LatitudeOutOfRange(91.0)));
-        assert_eq!(err("NAME sx sy sz vx vy vz\n\" 0 0 0 0 0 0\n").kind, DaaErrorKind::NoPreviousName);
+        assert_eq!(
+            (e.line, e.kind),
+            (Some(2), DaaErrorKind::LatitudeOutOfRange(91.0))
+        );
+        assert_eq!(
+            err("NAME sx sy sz vx vy vz\n\" 0 0 0 0 0 0\n").kind,
+            DaaErrorKind::NoPreviousName
+        );
         let e = err("NAME sx sy sz vx vy vz time\n[none] [m] [m]\n");
-        assert_eq!((e.line, e.kind), (Some(2), DaaErrorKind::UnitCount { expected: 8, found: 3 }));
+        assert_eq!(
+            (e.line, e.kind),
+            (
+                Some(2),
+                DaaErrorKind::UnitCount {
+                    expected: 8,
+                    found: 3
+                }
+            )
+        );
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn arbitrary_text_never_panics(
+            lines in proptest::collection::vec(
+                proptest::collection::vec(
+                    proptest::sample::select(vec![
+                        "NAME", "lat", "lon", "alt", "sx", "sy", "sz", "vx", "vy", "vz", "trk",
+                        "gs", "vs", "time", "clock", "[deg]", "[ft]", "[m/s]", "[none]", "[x]",
+                        "\"", "=", "#", ",", " ", ";", "0", "-1.5", "1e308", "91", "12:00:01",
+                        "nan", "[", "]", "a",
+                    ]),
+                    0..12,
+                ),
+                0..8,
+            )
+        ) {
+            let text: String = lines.iter().map(|l| l.join(" ") + "\n").collect();
+            let _ = parse_daa(&text);
+        }
     }
 
     #[test]

@@ -1,0 +1,125 @@
+//! `cacn detect INPUT`: the per-time, per-pair detection table (ranges, closure rates, closest
+//! approach, modified tau, time to co-altitude, traffic alert) of a DAIDALUS `.daa` trace or of
+//! a scenario flown without resolution, as CSV. Conventions: `docs/detect.md`.
+
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use cacn::detect::{
+    AlertThresholds, DetectRow, daa_rows, load_daa, scenario_rows, write_detect_csv,
+};
+use cacn::geo::Ellipsoid;
+use cacn::params::Params;
+
+use crate::error::{CliError, io_error};
+
+/// The Earth model geographic `.daa` states are projected with.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EarthArg {
+    /// DAIDALUS's sphere (1 nmi = 1 arc minute), to reproduce DAIDALUS's numbers.
+    Daidalus,
+    /// The WGS-84 ellipsoid.
+    Wgs84,
+}
+
+impl EarthArg {
+    fn ellipsoid(self) -> Ellipsoid {
+        match self {
+            EarthArg::Daidalus => Ellipsoid::DAIDALUS_SPHERE,
+            EarthArg::Wgs84 => Ellipsoid::WGS84,
+        }
+    }
+}
+
+/// Arguments of `cacn detect`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A DAIDALUS trace (.daa), or a scenario (.toml, .json) flown without resolution.
+    pub input: PathBuf,
+    /// Output CSV file (default: standard output).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// DMOD (m) of the modified tau and the horizontal test [default: the scenario's
+    /// params.dmod_m; 35 for a .daa trace].
+    #[arg(long = "dmod-m", value_name = "D", allow_negative_numbers = true)]
+    pub dmod_m: Option<f64>,
+    /// ZTHR (m) of the vertical test [default: the scenario's params.zthr_m; 35 for a .daa
+    /// trace].
+    #[arg(long = "zthr-m", value_name = "Z", allow_negative_numbers = true)]
+    pub zthr_m: Option<f64>,
+    /// T_TA (s), the alert's time threshold [default: the scenario's params.t_ta_s; 50 for a
+    /// .daa trace].
+    #[arg(long = "t-ta-s", value_name = "T", allow_negative_numbers = true)]
+    pub t_ta_s: Option<f64>,
+    /// Earth model of the projection of geographic .daa states onto the ownship's tangent
+    /// plane.
+    #[arg(long, value_enum, default_value = "daidalus")]
+    pub earth: EarthArg,
+}
+
+/// Reads the input, computes the table and writes it.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let file = args.input.display().to_string();
+    let rows = if is_daa(&args.input) {
+        let trace = load_daa(&args.input).map_err(|e| CliError::input(format!("{file}: {e}")))?;
+        let th = thresholds(&args, &Params::default())?;
+        daa_rows(&trace, &th, args.earth.ellipsoid())
+    } else {
+        let scenario =
+            cacn::scenario::load(&args.input).map_err(|e| CliError::input(e.to_string()))?;
+        let th = thresholds(&args, &scenario.params)?;
+        scenario_rows(&scenario, &th)
+    };
+    match &args.out {
+        Some(path) => write_file(&rows, path),
+        None => write_stdout(&rows),
+    }
+}
+
+/// Whether `path` names a `.daa` trace (by extension, any case).
+fn is_daa(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("daa"))
+}
+
+/// The thresholds: each flag given, else the value of `defaults`.
+fn thresholds(args: &Args, defaults: &Params) -> Result<AlertThresholds, CliError> {
+    let pick = |flag: &str, given: Option<f64>, default: f64| match given {
+        Some(v) if !(v.is_finite() && v >= 0.0) => Err(CliError::input(format!(
+            "{flag}: must be a finite number ≥ 0, got {v}"
+        ))),
+        Some(v) => Ok(v),
+        None => Ok(default),
+    };
+    Ok(AlertThresholds {
+        t_ta_s: pick("--t-ta-s", args.t_ta_s, defaults.t_ta_s)?,
+        dmod_m: pick("--dmod-m", args.dmod_m, defaults.dmod_m)?,
+        zthr_m: pick("--zthr-m", args.zthr_m, defaults.zthr_m)?,
+    })
+}
+
+fn write_file(rows: &[DetectRow], path: &Path) -> Result<(), CliError> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| io_error(path, e))?;
+    }
+    let file = std::fs::File::create(path).map_err(|e| io_error(path, e))?;
+    let mut w = BufWriter::new(file);
+    write_detect_csv(rows, &mut w)
+        .and_then(|()| w.flush())
+        .map_err(|e| io_error(path, e))?;
+    println!("wrote {} rows to {}", rows.len(), path.display());
+    Ok(())
+}
+
+/// Writes to standard output; a closed pipe (`cacn detect x.daa | head`) is not an error.
+fn write_stdout(rows: &[DetectRow]) -> Result<(), CliError> {
+    let stdout = io::stdout();
+    let mut w = BufWriter::new(stdout.lock());
+    match write_detect_csv(rows, &mut w).and_then(|()| w.flush()) {
+        Err(e) if e.kind() != io::ErrorKind::BrokenPipe => Err(CliError::other(format!(
+            "cannot write to standard output: {e}"
+        ))),
+        _ => Ok(()),
+    }
+}
