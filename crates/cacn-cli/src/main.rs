@@ -26,6 +26,8 @@ enum Command {
     Run(cmd::run::Args),
     /// Check a scenario file and print what it holds.
     Validate(cmd::validate::Args),
+    /// Per-pair detection quantities per time of a DAIDALUS .daa trace or a scenario, as CSV.
+    Detect(cmd::detect::Args),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
         Command::Demo(a) => cmd::demo::run(a),
         Command::Run(a) => cmd::run::run(a),
         Command::Validate(a) => cmd::validate::run(a),
+        Command::Detect(a) => cmd::detect::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
