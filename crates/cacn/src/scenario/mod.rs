@@ -1,10 +1,56 @@
 //! Scenarios: the UAVs of a run, their routes and the parameters, as read from a file or
 //! built in code.
+//!
+//! A scenario file is TOML (or the same structure as JSON; see `shared/design/interfaces.md`):
+//! an optional `name`, a `[params]` table whose every key is optional, and one `[[uav]]`
+//! table per UAV. [`load`] reads a file, [`parse_str`] a text; both reject unknown keys and
+//! report every semantic problem of [`Scenario::validate`] at once, each with its field, line
+//! and column ([`ScenarioError`]). [`to_toml_string`] and [`to_json_string`] write a
+//! scenario back; [`describe`] summarises one for people.
+//!
+//! ```
+//! use cacn::scenario::{Format, parse_str, to_json_string};
+//!
+//! let text = r#"
+//! name = "head-on pair"
+//! [params]
+//! separation_m = 35.0
+//! [[uav]]
+//! id = "UAV1"
+//! start = [0.0, 0.0, 100.0]
+//! goal = [2000.0, 0.0, 100.0]
+//! [[uav]]
+//! id = "UAV2"
+//! start = [2000.0, 0.0, 100.0]
+//! goal = [0.0, 0.0, 100.0]
+//! "#;
+//! let scenario = parse_str(text, Format::Toml, "example.toml").unwrap();
+//! assert_eq!(scenario.uavs.len(), 2);
+//! let json = to_json_string(&scenario).unwrap();
+//! assert_eq!(parse_str(&json, Format::Json, "example.json").unwrap(), scenario);
+//!
+//! let bad = parse_str("[[uav]]\nid = \"\"\nstart = [0, 0, 0]\ngoal = [0, 0, 0]\n",
+//!     Format::Toml, "bad.toml").unwrap_err();
+//! assert_eq!(bad.problems.len(), 2); // empty id, goal equal to start
+//! assert!(bad.to_string().starts_with("bad.toml:2:6: uav[0].id: id must not be empty"));
+//! ```
+
+mod describe;
+mod error;
+mod io;
+mod locate;
+#[cfg(test)]
+mod tests;
+mod validate;
 
 use serde::{Deserialize, Serialize};
 
 use crate::math::{Real, Vec3};
 use crate::params::Params;
+
+pub use describe::describe;
+pub use error::{Problem, ScenarioError};
+pub use io::{Format, MAX_FILE_BYTES, load, parse_str, to_json_string, to_toml_string};
 
 /// One UAV of a scenario: a straight route from `start` to `goal` (metres, local ENU).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -45,5 +91,17 @@ impl Scenario {
     /// The scenario's display name, `"unnamed"` when it has none.
     pub fn display_name(&self) -> &str {
         self.name.as_deref().unwrap_or("unnamed")
+    }
+
+    /// The length of UAV `i`'s straight route from start to goal (m, 3D): the nominal path
+    /// against which extra path length is measured.
+    pub fn route_length(&self, i: usize) -> Real {
+        self.uavs[i].start.distance(self.uavs[i].goal)
+    }
+
+    /// The time UAV `i` needs to fly its straight route at its cruise speed (s): the
+    /// nominal time against which extra flight time is measured (spec §8).
+    pub fn nominal_time_s(&self, i: usize) -> Real {
+        self.route_length(i) / self.speed_of(i)
     }
 }
