@@ -78,8 +78,9 @@ impl Resolver for CnResolver {
 }
 
 /// A UAV chosen again while avoiding keeps its sense, with a target recomputed for the traffic
-/// now, unless that sense can no longer be flown cleanly and the opposite one can: as in TCAS,
-/// a sense is reversed only when the reversal resolves what the current sense cannot. Without
+/// now, unless that sense can no longer be flown cleanly and the opposite one can, or cuts
+/// clearly (1 m) less deep into a protected zone: as in TCAS, a sense is reversed only when the
+/// reversal resolves what the current sense cannot. Without
 /// this, a key UAV chosen at consecutive steps flaps between climb and descend.
 fn keep_sense_command(ctx: &StepContext<'_>, k: usize) -> Option<VerticalCommand> {
     let uav = &ctx.uavs[k];
@@ -91,7 +92,7 @@ fn keep_sense_command(ctx: &StepContext<'_>, k: usize) -> Option<VerticalCommand
         return Some(kept.command);
     }
     match plan(previous.sense.opposite()) {
-        Some(reversal) if reversal.reachable => None,
+        Some(reversal) if reversal.reachable || reversal.violation_m < kept.violation_m - 1.0 => None,
         _ => Some(kept.command),
     }
 }
