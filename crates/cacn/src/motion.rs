@@ -172,7 +172,7 @@ impl Uav {
                     self.command = None;
                     self.nominal_vz(to_goal, dist_h)
                 } else {
-                    self.route_slope_vz() + approach_rate(err, cmd.rate_mps, dt)
+                    self.route_slope_vz() + approach_rate(err, self.return_rate(cmd, err, dist_h), dt)
                 }
             }
             _ => self.nominal_vz(to_goal, dist_h),
@@ -199,6 +199,16 @@ impl Uav {
             pitch = (vz_max_up / self.speed).clamp(-1.0, 1.0).asin().clamp(-max, max);
         }
         pitch
+    }
+
+    /// The vertical speed of the return: the manoeuvre's own rate (Table 2 climbs back as it
+    /// descended), but at least a tenth of the speed (Table 2's 0.85 m/s at 10 m/s) and fast
+    /// enough to regain the route before the goal, so a UAV whose last command was a hold
+    /// (rate near zero) does not drift back for ever.
+    fn return_rate(&self, cmd: VerticalCommand, err: Real, dist_h: Real) -> Real {
+        let v_h = (self.speed * self.pitch.cos()).max(1e-9);
+        let to_goal = (dist_h / v_h).max(1e-9);
+        cmd.rate_mps.max(0.1 * self.speed).max(2.0 * err.abs() / to_goal)
     }
 
     /// Nominal guidance: straight at the goal in 3D.
