@@ -241,11 +241,16 @@ pub fn select_sense(
     }
 }
 
-/// Both senses blocked: fly to the edge of the band with more room.
+/// Both senses blocked. Between adjacent UAVs above and below, hold the level (climbing or
+/// descending would cross one of them); squeezed against the floor or the ceiling, fly to the
+/// edge of the band with more room.
 fn band_edge_command(uav: &Uav, intruder: Option<usize>, t: Real, params: &Params) -> VerticalCommand {
     let up = params.max_altitude_m - uav.pos.z;
     let down = uav.pos.z - params.min_altitude_m;
-    let (sense, target_z) = if up > down {
+    let gap = params.margin * params.separation_m;
+    let (sense, target_z) = if up > gap && down > gap {
+        (if uav.pitch > 0.0 { Sense::Climb } else { Sense::Descend }, uav.pos.z)
+    } else if up > down {
         (Sense::Climb, params.max_altitude_m)
     } else {
         (Sense::Descend, params.min_altitude_m)

@@ -120,7 +120,9 @@ pub fn level_constraints(traffic: &Traffic, uavs: &[Uav], k: usize, params: &Par
 /// intruder does not meet the next UAV. Against the intruder alone this is the spec's
 /// z_j(t_cpa) + s·m·S for a level intruder.
 ///
-/// Returns `None` when the target lies beyond the floor or the ceiling: that sense is closed.
+/// Returns `None` when the target lies beyond the floor or the ceiling, or beyond the level of
+/// a UAV that is already horizontally within the protected radius on that side: crossing its
+/// level now cannot be done without losing separation, so that sense is closed.
 pub fn target_altitude(z_k: Real, sense: Sense, constraints: &[LevelConstraint], params: &Params) -> Option<Real> {
     let s = sense.sign();
     let gap = params.margin * params.separation_m;
@@ -133,10 +135,19 @@ pub fn target_altitude(z_k: Real, sense: Sense, constraints: &[LevelConstraint],
         let kb = if s > 0.0 { b.hi } else { -b.lo };
         ka.total_cmp(&kb).then(a.uav.cmp(&b.uav))
     });
+    // The nearest level of an adjacent UAV lying beyond k in the sense: no target may pass it.
+    let wall = constraints
+        .iter()
+        .filter(|c| c.t_in <= 0.0 && s * (if s > 0.0 { c.lo } else { c.hi } - z_k) > 0.0)
+        .map(|c| s * (if s > 0.0 { c.lo } else { c.hi }))
+        .fold(Real::INFINITY, Real::min);
     for c in sorted {
         if z > c.lo - gap && z < c.hi + gap {
             z = if s > 0.0 { c.hi + gap } else { c.lo - gap };
         }
+    }
+    if s * z > wall {
+        return None;
     }
     (params.min_altitude_m..=params.max_altitude_m).contains(&z).then_some(z)
 }
