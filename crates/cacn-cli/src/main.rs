@@ -26,6 +26,8 @@ enum Command {
     Run(cmd::run::Args),
     /// Check a scenario file and print what it holds.
     Validate(cmd::validate::Args),
+    /// Monte Carlo experiments: every method on the same seeded scenarios (section 4.2).
+    Batch(cmd::batch::Args),
     /// Per-pair detection quantities per time of a DAIDALUS .daa trace or a scenario, as CSV.
     Detect(cmd::detect::Args),
 }
@@ -43,6 +45,7 @@ fn main() -> ExitCode {
         Command::Demo(a) => cmd::demo::run(a),
         Command::Run(a) => cmd::run::run(a),
         Command::Validate(a) => cmd::validate::run(a),
+        Command::Batch(a) => cmd::batch::run(a),
         Command::Detect(a) => cmd::detect::run(a),
     };
     match result {

@@ -9,6 +9,7 @@
 
 pub mod case_study;
 pub mod detect;
+pub mod experiment;
 pub mod geo;
 pub mod generate;
 pub mod math;

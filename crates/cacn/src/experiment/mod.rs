@@ -1,0 +1,354 @@
+//! Monte Carlo experiments: many seeded scenarios, every method on the same ones (a paired
+//! comparison), statistics per UAV count and method, and the files of `cacn batch`.
+//!
+//! A [`BatchSpec`] names the scenario family, the UAV counts, the runs per count, the methods
+//! and the base seed. Scenario (size, run) is drawn with [`scenario_seed`] of (seed, size, run)
+//! and is the same for every method; the same seed is given to the resolver. [`run_batch`]
+//! flies the batch (or one [`Shard`] of it) in parallel on the current rayon pool and returns
+//! a [`BatchResults`], sorted so that it does not depend on the thread count. [`write_batch`]
+//! writes the folder: `results.csv` (one row per run), `summary.csv` and `summary.md`
+//! ([`aggregate`]), `paired.csv` ([`paired_comparisons`]), `timing.csv`, `timing_summary.csv` and `timing.md` (wall times, the only
+//! output that differs from one execution to the next), `batch.json` and the plots.
+//! [`merge`] reads shard folders back and gives the results of the whole batch, so that the
+//! files of a sharded batch are exactly those of one run.
+//!
+//! # Examples
+//! ```
+//! use cacn::experiment::{BatchSpec, run_batch, aggregate};
+//! let spec = BatchSpec { sizes: vec![4], runs: 2, methods: vec!["contraction".into(), "none".into()],
+//!                        ..BatchSpec::default() };
+//! let results = run_batch(&spec, &|_| {}).unwrap();
+//! assert_eq!(results.rows.len(), 4);
+//! let summary = aggregate(&spec, &results).unwrap();
+//! assert_eq!(summary.len(), 2);
+//! ```
+
+mod aggregate;
+mod files;
+#[cfg(feature = "plot")]
+mod plots;
+mod run;
+mod seed;
+pub mod stats;
+mod table;
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::Real;
+use crate::params::Params;
+
+pub use aggregate::{
+    AGGREGATED, Aggregate, MetricStats, TimingAggregate, aggregate, aggregate_timing,
+};
+pub use files::{
+    BATCH_FILE, PAIRED_FILE, PLOT_FILES, RESULTS_FILE, SUMMARY_FILE, SUMMARY_MD_FILE, TIMING_FILE,
+    TIMING_MD_FILE, TIMING_SUMMARY_FILE, merge, read_batch_dir, write_batch,
+};
+pub use run::{BatchResults, ResultRow, TimingRow, run_batch, scenario_for};
+pub use seed::scenario_seed;
+pub use table::{TIMING_KEYS, metric_cells, metric_columns};
+
+/// The scenario family of a batch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Family {
+    /// The paper's random encounters ([`crate::generate::random_circle`]): starts on a circle,
+    /// goals near the opposite point.
+    Circle {
+        /// Radius of the start circle (m). A larger one is used for a size whose 1.5 S start
+        /// gaps would take more than half of the circumference: see [`Family::radius_for`].
+        radius_m: Real,
+        /// Altitude band of starts and goals (m).
+        altitude_m: (Real, Real),
+        /// Largest angular perturbation of a goal from the opposite point (rad).
+        goal_jitter_rad: Real,
+    },
+    /// Random airspace at a density ([`crate::generate::random_airspace`]).
+    Airspace {
+        /// UAVs per km² of the square of starts.
+        density_per_km2: Real,
+        /// Length of every route (m).
+        route_m: Real,
+        /// Altitude band of the starts (m).
+        altitude_m: (Real, Real),
+    },
+}
+
+impl Default for Family {
+    fn default() -> Self {
+        let d = crate::generate::RandomCircle::default();
+        Self::Circle {
+            radius_m: d.radius_m,
+            altitude_m: d.altitude_m,
+            goal_jitter_rad: d.goal_jitter_rad,
+        }
+    }
+}
+
+impl Family {
+    /// The family's name: `circle` or `airspace`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Circle { .. } => "circle",
+            Self::Airspace { .. } => "airspace",
+        }
+    }
+
+    /// The start-circle radius used for `size` UAVs (m), for [`Family::Circle`]: the radius
+    /// asked for, or the smallest radius at which the 1.5 S gaps between starts take at most
+    /// half of the circumference (size · 1.5 S / π), whichever is larger. With S = 35 m the
+    /// asked-for 1000 m holds up to 59 UAVs; 90 UAVs fly from 1504 m, 120 from 2005 m.
+    /// `None` for other families.
+    pub fn radius_for(&self, size: usize, params: &Params) -> Option<Real> {
+        match self {
+            Self::Circle { radius_m, .. } => {
+                let needed = size as Real * 1.5 * params.separation_m / std::f64::consts::PI;
+                Some(radius_m.max(needed))
+            }
+            Self::Airspace { .. } => None,
+        }
+    }
+}
+
+/// One slice of a batch: the scenarios whose index (sizes in the order given, then runs) is
+/// `k − 1` modulo `n`; every method of a scenario is in the same shard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shard {
+    /// Which slice, 1 ≤ k ≤ n.
+    pub k: usize,
+    /// How many slices.
+    pub n: usize,
+}
+
+impl Shard {
+    /// Whether scenario number `index` (from 0) belongs to this shard.
+    pub fn contains(&self, index: usize) -> bool {
+        index % self.n == self.k - 1
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    /// Parses `K/N` with 1 ≤ K ≤ N.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (k, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("`{s}`: expected K/N, e.g. 2/4"))?;
+        let k: usize = k
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{s}`: K is not a whole number"))?;
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{s}`: N is not a whole number"))?;
+        if n == 0 || k == 0 || k > n {
+            return Err(format!("`{s}`: expected 1 ≤ K ≤ N"));
+        }
+        Ok(Self { k, n })
+    }
+}
+
+/// Everything that defines a batch; written to `batch.json`, compared by [`merge`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BatchSpec {
+    /// The version of cacn that ran it; shards of different versions are not merged.
+    pub cacn_version: String,
+    /// The scenario family and its options (`kind` is its name).
+    pub family: Family,
+    /// UAV counts, in the order of the output.
+    pub sizes: Vec<usize>,
+    /// Runs per UAV count.
+    pub runs: usize,
+    /// Method names, in the order of the output.
+    pub methods: Vec<String>,
+    /// Base seed.
+    pub seed: u64,
+    /// The parameters of every scenario (the defaults of the generators), recorded so that
+    /// shards run with different defaults are not merged.
+    pub params: Params,
+    /// The slice this folder holds; `None` for a whole batch.
+    pub shard: Option<Shard>,
+}
+
+impl Default for BatchSpec {
+    /// The paper's 500 scenarios: 24, 30, 36, 42, 48 UAVs × 100 runs, four methods, seed 1.
+    fn default() -> Self {
+        Self {
+            cacn_version: env!("CARGO_PKG_VERSION").to_string(),
+            family: Family::default(),
+            sizes: vec![24, 30, 36, 42, 48],
+            runs: 100,
+            methods: ["random", "degree", "contraction", "none"]
+                .map(String::from)
+                .to_vec(),
+            seed: 1,
+            params: Params::default(),
+            shard: None,
+        }
+    }
+}
+
+impl BatchSpec {
+    /// The number of scenarios of the whole batch.
+    pub fn scenario_count(&self) -> usize {
+        self.sizes.len() * self.runs
+    }
+
+    /// (index, size, run) of every scenario of this folder's slice, in output order; runs
+    /// count from 1.
+    pub fn scenarios(&self) -> Vec<(usize, usize, usize)> {
+        let mut out = Vec::new();
+        for (si, &size) in self.sizes.iter().enumerate() {
+            for run in 1..=self.runs {
+                let index = si * self.runs + run - 1;
+                if self.shard.is_none_or(|s| s.contains(index)) {
+                    out.push((index, size, run));
+                }
+            }
+        }
+        out
+    }
+
+    /// Checks the spec: at least one size, run and method; no size of 0 or above 10 000;
+    /// no repeated size or method; every method known; the family's numbers finite and
+    /// positive where they must be.
+    ///
+    /// # Errors
+    /// A message naming the offending option, for the user.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.sizes.is_empty() {
+            return Err("--sizes: at least one UAV count is needed".into());
+        }
+        if let Some(s) = self.sizes.iter().find(|&&s| !(1..=10_000).contains(&s)) {
+            return Err(format!("--sizes: {s} UAVs is outside 1..=10000"));
+        }
+        if let Some(dup) = first_repeat(&self.sizes) {
+            return Err(format!("--sizes: {dup} is given twice"));
+        }
+        if self.runs == 0 {
+            return Err("--runs: at least one run is needed".into());
+        }
+        if self.methods.is_empty() {
+            return Err("--methods: at least one method is needed".into());
+        }
+        if let Some(dup) = first_repeat(&self.methods) {
+            return Err(format!("--methods: {dup} is given twice"));
+        }
+        for m in &self.methods {
+            crate::resolve::resolver_by_name(m, 0).map_err(|e| format!("--methods: {e}"))?;
+        }
+        let band = |(lo, hi): (Real, Real)| {
+            if lo.is_finite() && hi.is_finite() && lo <= hi {
+                Ok(())
+            } else {
+                Err(format!(
+                    "--altitude-m: {lo},{hi} is not a band LOW,HIGH of finite numbers"
+                ))
+            }
+        };
+        match &self.family {
+            Family::Circle {
+                radius_m,
+                altitude_m,
+                goal_jitter_rad,
+            } => {
+                if !(radius_m.is_finite() && *radius_m > 0.0) {
+                    return Err(format!("--radius-m: {radius_m} must be a positive number"));
+                }
+                if !(goal_jitter_rad.is_finite() && *goal_jitter_rad >= 0.0) {
+                    return Err(format!("--goal-jitter-rad: {goal_jitter_rad} must be ≥ 0"));
+                }
+                band(*altitude_m)?;
+            }
+            Family::Airspace {
+                density_per_km2,
+                route_m,
+                altitude_m,
+            } => {
+                if !(density_per_km2.is_finite()
+                    && *density_per_km2 > 0.0
+                    && *density_per_km2 <= 200.0)
+                {
+                    return Err(format!(
+                        "--density: {density_per_km2} UAVs/km² is outside (0, 200]"
+                    ));
+                }
+                if !(route_m.is_finite() && *route_m > 0.0) {
+                    return Err(format!("--route-m: {route_m} must be a positive number"));
+                }
+                band(*altitude_m)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The spec with its shard removed: what [`merge`] compares and writes.
+    pub fn whole(&self) -> Self {
+        Self {
+            shard: None,
+            ..self.clone()
+        }
+    }
+}
+
+fn first_repeat<T: PartialEq + Clone>(items: &[T]) -> Option<T> {
+    items
+        .iter()
+        .enumerate()
+        .find(|(i, x)| items[..*i].contains(x))
+        .map(|(_, x)| x.clone())
+}
+
+/// Why a batch could not be run, read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum ExperimentError {
+    /// Bad input: an invalid spec, a missing or malformed file in a folder to merge, shards of
+    /// different batches, shards missing or given twice. Fix the arguments or the folders.
+    #[error("{}{message}", path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default())]
+    Input {
+        /// The file or folder concerned, if any.
+        path: Option<PathBuf>,
+        /// What is wrong.
+        message: String,
+    },
+    /// An output file or folder could not be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Output {
+        /// The file or folder.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The generator could not place every UAV of a scenario (too dense an airspace).
+    #[error(
+        "scenario of {size} UAVs, run {run}: only {placed} UAVs could be placed 1.5 S apart; lower the density or enlarge the radius"
+    )]
+    Generate {
+        /// UAVs asked for.
+        size: usize,
+        /// The run.
+        run: usize,
+        /// UAVs placed.
+        placed: usize,
+    },
+    /// A plot could not be written.
+    #[cfg(feature = "plot")]
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+}
+
+impl ExperimentError {
+    pub(crate) fn input(path: Option<PathBuf>, message: impl Into<String>) -> Self {
+        Self::Input {
+            path,
+            message: message.into(),
+        }
+    }
+}

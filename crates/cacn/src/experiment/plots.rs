@@ -1,0 +1,147 @@
+//! The plots of a batch folder (feature `plot`): the paper's Fig. 7 and its companions.
+
+use std::path::{Path, PathBuf};
+
+use super::aggregate::{Aggregate, TimingAggregate};
+use super::stats::Moments;
+use super::{BatchResults, BatchSpec, ExperimentError};
+use crate::plot::{ChartOptions, Series, box_plot, line_chart};
+
+/// A series per method of `f(aggregate)` against the UAV count, with its 95 % band.
+fn series<T>(
+    spec: &BatchSpec,
+    items: &[T],
+    key: impl Fn(&T) -> (usize, &str),
+    f: impl Fn(&T) -> Option<Moments>,
+) -> Vec<Series> {
+    spec.methods
+        .iter()
+        .map(|method| {
+            let mut points = Vec::new();
+            let mut band = Vec::new();
+            for &size in &spec.sizes {
+                let Some(m) = items
+                    .iter()
+                    .find(|a| key(a) == (size, method.as_str()))
+                    .and_then(&f)
+                else {
+                    continue;
+                };
+                let Some(mean) = m.mean else { continue };
+                points.push((size as f64, mean));
+                let ci = m.ci95.unwrap_or(0.0);
+                band.push((size as f64, mean - ci, mean + ci));
+            }
+            Series::new(method.clone(), points).with_band(band)
+        })
+        .collect()
+}
+
+/// Writes [`super::PLOT_FILES`] into `dir` and returns their paths.
+pub(super) fn write_plots(
+    dir: &Path,
+    spec: &BatchSpec,
+    summary: &[Aggregate],
+    timing: &[TimingAggregate],
+    results: &BatchResults,
+) -> Result<Vec<PathBuf>, ExperimentError> {
+    let options = ChartOptions {
+        y_from_zero: true,
+        show_points: true,
+        notes: vec![
+            "band: 95 % CI of the mean".into(),
+            format!("{} runs per count", spec.runs),
+        ],
+        ..ChartOptions::default()
+    };
+    let key = Aggregate::key;
+    let mut written = Vec::new();
+    let charts: [(&str, &str, &str, &str); 3] = [
+        (
+            "extra_time.svg",
+            "extra_time_s",
+            "Extra flight time per scenario (Fig. 7)",
+            "extra flight time, sum over UAVs (s)",
+        ),
+        (
+            "conflicts.svg",
+            "conflicts",
+            "Conflicts per scenario",
+            "traffic-alert episodes",
+        ),
+        (
+            "los.svg",
+            "los_events",
+            "Losses of separation per scenario",
+            "loss-of-separation episodes",
+        ),
+    ];
+    for (file, metric, title, y_label) in charts {
+        let path = dir.join(file);
+        let s = series(spec, summary, key, |a| a.metric(metric).copied());
+        line_chart(&path, title, "UAVs", y_label, &s, &options)?;
+        written.push(path);
+    }
+    let path = dir.join("compute.svg");
+    let ms = |x: Option<f64>| x.map(|v| v * 1e3);
+    let s = series(spec, timing, TimingAggregate::key, |t| {
+        Some(Moments {
+            mean: ms(t.compute.mean),
+            ci95: ms(t.compute.ci95),
+            ..t.compute
+        })
+    });
+    line_chart(
+        &path,
+        "Compute time per scenario (detection + resolution, wall time)",
+        "UAVs",
+        "compute time (ms)",
+        &s,
+        &options,
+    )?;
+    written.push(path);
+
+    let path = dir.join("extra_time_box.svg");
+    let c = results.column("extra_time_s");
+    let mut groups = Vec::new();
+    for &size in &spec.sizes {
+        for method in &spec.methods {
+            let values: Vec<f64> = results
+                .rows
+                .iter()
+                .filter(|r| r.size == size && &r.method == method)
+                .filter_map(|r| c.and_then(|c| r.cells.get(c)).and_then(|v| v.parse().ok()))
+                .collect();
+            groups.push((format!("{size} {}", short(method)), values));
+        }
+    }
+    box_plot(
+        &path,
+        "Extra flight time per scenario, by UAV count and method",
+        &format!("UAVs and method ({})", legend_of_short(spec)),
+        "extra flight time, sum over UAVs (s)",
+        &groups,
+    )?;
+    written.push(path);
+    Ok(written)
+}
+
+/// A method's short label for crowded axes.
+fn short(method: &str) -> String {
+    match method {
+        "random" => "R".into(),
+        "degree" => "D".into(),
+        "contraction" => "C".into(),
+        "contraction-weighted" => "CW".into(),
+        "none" => "N".into(),
+        other => other.chars().take(4).collect(),
+    }
+}
+
+fn legend_of_short(spec: &BatchSpec) -> String {
+    spec.methods
+        .iter()
+        .map(|m| format!("{} {m}", short(m)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
