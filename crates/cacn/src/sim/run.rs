@@ -26,6 +26,7 @@ use crate::scenario::Scenario;
 /// use cacn::resolve::resolver_by_name;
 /// let scenario = Scenario {
 ///     name: Some("head-on".into()),
+///     origin: None,
 ///     params: Default::default(),
 ///     uavs: vec![
 ///         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None },
@@ -91,6 +92,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
 
         let clock = Instant::now();
         let mut ctx = StepContext::new(t, params, &mut uavs, &mut traffic, &mut network);
+        hold_returns_in_alert(&mut ctx);
         resolver.resolve(&mut ctx);
         let StepContext {
             commanded,
@@ -280,5 +282,23 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         events,
         first_alert,
         summary,
+    }
+}
+
+/// A UAV on its way back to the route that runs into an alert stops where it is and holds that
+/// level (spec §6: "unless the return itself would raise a TA, then hold"). The hold is a
+/// command like any other: it is logged, and the resolver may still choose the UAV again.
+fn hold_returns_in_alert(ctx: &mut StepContext<'_>) {
+    for k in 0..ctx.uavs.len() {
+        let uav = &ctx.uavs[k];
+        if uav.mode != Mode::Return || !ctx.network.in_alert(k) {
+            continue;
+        }
+        if let Some(mut cmd) = uav.command {
+            cmd.target_z = uav.pos.z;
+            cmd.issued_at = ctx.t;
+            ctx.command(k, cmd);
+            ctx.commanded[k] = false;
+        }
     }
 }
