@@ -228,7 +228,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         let nominal = u.route_length();
         nominal_len += nominal;
         flown_len += u.path_length;
-        let extra = u.arrived_at.map(|a| a - nominal / u.speed);
+        let extra = u.arrived_at.map(|a| snap_to_zero(a - nominal / u.speed));
         if let Some(e) = extra {
             extra_time += e;
         }
@@ -265,7 +265,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         rtf_sum: rtf_samples.iter().sum(),
         extra_time_s: extra_time,
         extra_time_per_uav_s: extra_per_uav,
-        extra_path_m: flown_len - nominal_len,
+        extra_path_m: snap_to_zero(flown_len - nominal_len),
         route_efficiency: if flown_len > 0.0 { nominal_len / flown_len } else { 1.0 },
         compute_s: detect_s + resolve_s,
         detect_s,
@@ -301,4 +301,9 @@ fn hold_returns_in_alert(ctx: &mut StepContext<'_>) {
             ctx.commanded[k] = false;
         }
     }
+}
+
+/// Rounding noise of a straight flight (|x| < 1 µs or 1 µm) is reported as the exact 0 it is.
+fn snap_to_zero(x: Real) -> Real {
+    if x.abs() < 1e-6 { 0.0 } else { x }
 }
