@@ -10,7 +10,10 @@ mod orca;
 mod tcas;
 
 pub use cn::CnResolver;
-pub use mvp::{MvpResolver, VerticalCorrection, VerticalShare, vertical_corrections, vertical_share};
+pub use mvp::{
+    ConflictSet, MvpResolver, Responsibility, VerticalCorrection, VerticalShare, responsibility, time_to_goal,
+    vertical_corrections, vertical_share,
+};
 pub use mvp3d::{Mvp3dResolver, horizontal_correction};
 pub use none::NoResolution;
 pub use orca::{OrcaResolver, VerticalHalfLine, choose_vertical_speed, orca_half_line, vertical_velocity_obstacle};
@@ -175,7 +178,7 @@ pub fn resolver_by_name(name: &str, seed: u64) -> Result<Box<dyn Resolver>, Unkn
         "random" => KeyNodeMethod::Random,
         "contraction-weighted" => KeyNodeMethod::ContractionWeighted,
         "none" => return Ok(Box::new(NoResolution)),
-        "mvp" => return Ok(Box::new(MvpResolver)),
+        "mvp" => return Ok(Box::new(MvpResolver::new())),
         "mvp3d" => return Ok(Box::new(Mvp3dResolver::new())),
         "tcas" => return Ok(Box::new(TcasResolver)),
         "orca" => return Ok(Box::new(OrcaResolver)),

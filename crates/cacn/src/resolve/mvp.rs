@@ -10,7 +10,9 @@
 //!
 //! Restricted to vertical speed, the displacement is the vertical intrusion at CPA,
 //! m·S_v − |Δz_cpa| with S_v = max(S, ZTHR) and the margin m of every resolver, and the change
-//! of vertical speed of UAV i from the conflict (i, j) is ±(m·S_v − |Δz_cpa|)/(2·t_cpa).
+//! of vertical speed of UAV i from the conflict (i, j) is ±(m·S_v − |Δz_cpa|)/(2·t_cpa). A UAV
+//! that reaches its goal before the CPA keeps its route and leaves the whole correction to the
+//! other ([`responsibility`], an extension shared by every baseline).
 //!
 //! Two departures from BlueSky, both deliberate:
 //! - BlueSky's vertical part gives a conflict whose relative vertical speed is zero the same
@@ -24,14 +26,17 @@
 //!   the time to CPA and the displacement is the intrusion at CPA, as the horizontal MVP does:
 //!   the vertical miss at CPA becomes exactly m·S_v.
 //!
-//! The conflicts are the pairs in traffic alert (`network.alerts`); the command reaches, by the
-//! most urgent conflict's CPA, the altitude the summed correction gives, then holds it; the
-//! simulator's return rule brings the UAV back to its route once clear.
+//! The conflicts are the pairs in traffic alert (`network.alerts`), kept until resolved as
+//! BlueSky keeps its `resopairs` ([`ConflictSet`]); the command reaches, by the most urgent
+//! conflict's CPA, the altitude the summed correction gives, then holds it; the simulator's
+//! return rule brings the UAV back to its route once clear.
+
+use std::collections::BTreeSet;
 
 use super::maneuver::{most_urgent_intruder, predicted_altitude};
 use super::{Resolver, StepContext};
 use crate::detect::AlertThresholds;
-use crate::math::Real;
+use crate::math::{Real, horizontal};
 use crate::motion::{Mode, Uav, VerticalCommand};
 use crate::network::{ThreatNetwork, Traffic};
 use crate::params::Params;
@@ -48,39 +53,107 @@ pub(crate) const MIN_CORRECTION_M: Real = 0.5;
 /// The vertical part of MVP for one conflict.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VerticalShare {
-    /// The horizon (s): time to CPA, at least one step.
+    /// The horizon (s): time to CPA (or to the first arrival, see [`responsibility`]), at
+    /// least one step.
     pub horizon_s: Real,
-    /// The vertical displacement at CPA taken by the first UAV of the pair (m, signed); the
-    /// second takes the opposite. Each is half of the intrusion.
+    /// The vertical displacement at the horizon taken by the first UAV of the pair (m, signed).
     pub dz_first: Real,
+    /// The displacement taken by the second UAV (m, signed, opposite to the first's).
+    pub dz_second: Real,
+}
+
+/// How the two UAVs of a conflict share its resolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Responsibility {
+    /// The first UAV's share: ½ (the reciprocity of MVP and ORCA), or 0 or 1 when one of the
+    /// two leaves the airspace first; the second UAV takes the rest.
+    pub first: Real,
+    /// Until when the conflict matters (s): the horizontal CPA, or the arrival of the UAV that
+    /// leaves first when that comes earlier.
+    pub until_s: Real,
+}
+
+/// Seconds until UAV `k` reaches its goal at its current horizontal speed (infinite when it
+/// does not move horizontally).
+pub fn time_to_goal(traffic: &Traffic, uavs: &[Uav], k: usize) -> Real {
+    let d = horizontal(uavs[k].goal - traffic.pos[k]).length();
+    let v = horizontal(traffic.vel[k]).length();
+    if v > 1e-9 { d / v } else { Real::INFINITY }
+}
+
+/// The shares of the conflict (i, j) whose horizontal CPA is `t_cpa` seconds away: half each,
+/// unless one of them reaches its goal, and so leaves the airspace, before the CPA. That one
+/// keeps its route and the other takes the whole resolution, evaluated at that arrival.
+///
+/// Without this rule two UAVs bound for goals closer together than S (frequent in the paper's
+/// random circles: goals are not spaced) both end their manoeuvre hovering over their goals,
+/// each too close to the other's goal to return to it, and neither ever arrives. A baseline
+/// extension, shared by `mvp`, `mvp3d`, `tcas` and `orca`; in priority-rule terms (BlueSky's
+/// `PRIORULES`), arriving traffic has priority.
+///
+/// # Complexity
+/// O(1).
+pub fn responsibility(
+    traffic: &Traffic,
+    uavs: &[Uav],
+    i: usize,
+    j: usize,
+    t_cpa: Real,
+) -> Responsibility {
+    let (ti, tj) = (
+        time_to_goal(traffic, uavs, i),
+        time_to_goal(traffic, uavs, j),
+    );
+    let first_out = ti.min(tj);
+    if first_out < t_cpa {
+        Responsibility {
+            first: if ti <= tj { 0.0 } else { 1.0 },
+            until_s: first_out,
+        }
+    } else {
+        Responsibility {
+            first: 0.5,
+            until_s: t_cpa,
+        }
+    }
 }
 
 /// MVP's vertical correction for the conflict of UAVs `i` and `j`.
 ///
 /// Predicts both altitudes at the horizontal CPA (each UAV's planned vertical speed, stopped at
-/// the level it is commanded to), and shares the vertical intrusion m·S_v − |Δz| half and half:
-/// `i` moves away from `j`'s predicted altitude, `j` away from `i`'s.
+/// the level it is commanded to), and shares the vertical intrusion m·S_v − |Δz| as
+/// [`responsibility`] says (half and half but for arrivals): `i` moves away from `j`'s
+/// predicted altitude, `j` away from `i`'s.
 ///
 /// # Arguments
 /// `traffic` holds the planned velocities of this step; `uavs` their commands.
 ///
 /// # Returns
-/// The horizon and `i`'s displacement; zero displacement when the miss is already m·S_v.
+/// The horizon and both displacements; zero when the miss is already m·S_v.
 ///
 /// # Complexity
 /// O(1).
-pub fn vertical_share(traffic: &Traffic, uavs: &[Uav], i: usize, j: usize, params: &Params) -> VerticalShare {
+pub fn vertical_share(
+    traffic: &Traffic,
+    uavs: &[Uav],
+    i: usize,
+    j: usize,
+    params: &Params,
+) -> VerticalShare {
     let th = AlertThresholds::from_params(params);
     let g = traffic.geometry(i, j, &th);
-    let t_cpa = g.cpa.t_cpa;
-    let zi = predicted_altitude(&uavs[i], traffic.vel[i].z, t_cpa);
-    let zj = predicted_altitude(&uavs[j], traffic.vel[j].z, t_cpa);
+    let split = responsibility(traffic, uavs, i, j, g.cpa.t_cpa);
+    let t = split.until_s;
+    let zi = predicted_altitude(&uavs[i], traffic.vel[i].z, t);
+    let zj = predicted_altitude(&uavs[j], traffic.vel[j].z, t);
     let dz = zj - zi;
     let required = params.margin * params.separation_m.max(params.zthr_m);
     let intrusion = (required - dz.abs()).max(0.0);
+    let away = away_sign(traffic, i, j, dz) * intrusion;
     VerticalShare {
-        horizon_s: t_cpa.max(params.step_s),
-        dz_first: away_sign(traffic, i, j, dz) * intrusion / 2.0,
+        horizon_s: t.max(params.step_s),
+        dz_first: away * split.first,
+        dz_second: -away * (1.0 - split.first),
     }
 }
 
@@ -109,20 +182,21 @@ pub struct VerticalCorrection {
     pub horizon_s: Real,
 }
 
-/// The summed MVP vertical correction of every UAV; `None` for UAVs in no conflict.
+/// The summed MVP vertical correction of every UAV over the conflicts `pairs`; `None` for UAVs
+/// in no conflict.
 ///
 /// # Complexity
-/// O(n + alerts).
+/// O(n + pairs).
 pub fn vertical_corrections(
     traffic: &Traffic,
     uavs: &[Uav],
-    network: &ThreatNetwork,
+    pairs: &BTreeSet<(usize, usize)>,
     params: &Params,
 ) -> Vec<Option<VerticalCorrection>> {
     let mut out: Vec<Option<VerticalCorrection>> = vec![None; traffic.len()];
-    for &(i, j) in &network.alerts {
+    for &(i, j) in pairs {
         let s = vertical_share(traffic, uavs, i, j, params);
-        for (k, dz) in [(i, s.dz_first), (j, -s.dz_first)] {
+        for (k, dz) in [(i, s.dz_first), (j, s.dz_second)] {
             let c = out[k].get_or_insert(VerticalCorrection {
                 dv_z: 0.0,
                 horizon_s: Real::INFINITY,
@@ -140,7 +214,12 @@ pub fn vertical_corrections(
 ///
 /// Returns `None` when the correction moves that level by less than [`MIN_CORRECTION_M`],
 /// unless `force` (a command is needed anyway, e.g. to carry a heading change).
-pub(crate) fn correction_command(ctx: &StepContext<'_>, k: usize, c: &VerticalCorrection, force: bool) -> Option<VerticalCommand> {
+pub(crate) fn correction_command(
+    ctx: &StepContext<'_>,
+    k: usize,
+    c: &VerticalCorrection,
+    force: bool,
+) -> Option<VerticalCommand> {
     let p = ctx.params;
     let uav = &ctx.uavs[k];
     let t = c.horizon_s;
@@ -152,28 +231,86 @@ pub(crate) fn correction_command(ctx: &StepContext<'_>, k: usize, c: &VerticalCo
     let target_z = (base + shift).clamp(p.min_altitude_m, p.max_altitude_m);
     let z = uav.pos.z;
     let max_rate = uav.speed * p.pitch_max_rad.sin();
-    let sense = if shift.abs() >= MIN_CORRECTION_M {
-        sense_of(shift)
-    } else {
+    let sense = if (target_z - z).abs() > LEVEL_TIE_M {
         sense_of(target_z - z)
+    } else {
+        sense_of(shift)
     };
     Some(VerticalCommand {
         sense,
         target_z,
-        rate_mps: ((target_z - z).abs() / t).clamp(1e-3, max_rate),
+        rate_mps: command_rate((target_z - z).abs() / t, max_rate),
         intruder: most_urgent_intruder(ctx.traffic, ctx.network, k, p).map(|(j, _)| j),
         issued_at: ctx.t,
     })
 }
 
+/// The rate of a command that needs `needed` m/s: at least a tenth of the top vertical speed,
+/// so that a small correction is flown briskly and done with well before the CPA (the level
+/// reached at the CPA is the same) instead of creeping at a few cm/s for the whole horizon.
+pub(crate) fn command_rate(needed: Real, max_rate: Real) -> Real {
+    needed.max(MIN_RATE_FRACTION * max_rate).min(max_rate)
+}
+
+/// The smallest command rate as a fraction of the top vertical speed v·sin φ_max.
+pub(crate) const MIN_RATE_FRACTION: Real = 0.1;
+
+/// The conflicts MVP resolves, BlueSky's `resopairs`: a pair enters when it is in traffic alert
+/// and stays until it is diverging horizontally and at least S apart. A pair whose alert has
+/// just cleared (its miss at CPA passed ZTHR but not yet m·S_v) keeps pushing its UAVs apart
+/// by what is left; without it, a UAV between two intruders is pushed back into the first
+/// conflict by the second as soon as the first alert clears, and flaps every step.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ConflictSet {
+    pairs: BTreeSet<(usize, usize)>,
+}
+
+impl ConflictSet {
+    /// Adds this step's alerts, drops the pairs that are resolved; returns the set.
+    ///
+    /// # Complexity
+    /// O(pairs · log pairs).
+    pub fn update(
+        &mut self,
+        traffic: &Traffic,
+        network: &ThreatNetwork,
+        params: &Params,
+    ) -> &BTreeSet<(usize, usize)> {
+        self.pairs.retain(|&(i, j)| {
+            if !traffic.active[i] || !traffic.active[j] {
+                return false;
+            }
+            let r = traffic.pos[j] - traffic.pos[i];
+            let v = traffic.vel[j] - traffic.vel[i];
+            let closing = horizontal(r).dot(horizontal(v)) < 0.0;
+            closing || r.length() < params.separation_m
+        });
+        self.pairs.extend(network.alerts.iter().copied());
+        &self.pairs
+    }
+}
+
 /// Climb for a non-negative change, descend for a negative one.
 pub(crate) fn sense_of(change: Real) -> Sense {
-    if change >= 0.0 { Sense::Climb } else { Sense::Descend }
+    if change >= 0.0 {
+        Sense::Climb
+    } else {
+        Sense::Descend
+    }
 }
 
 /// The `mvp` baseline: cooperative vertical-speed MVP summed over conflicts.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct MvpResolver;
+#[derive(Debug, Clone, Default)]
+pub struct MvpResolver {
+    conflicts: ConflictSet,
+}
+
+impl MvpResolver {
+    /// A resolver with no conflict yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
 
 impl Resolver for MvpResolver {
     fn name(&self) -> &str {
@@ -182,17 +319,23 @@ impl Resolver for MvpResolver {
 
     /// Every UAV in a conflict at once (MVP is simultaneous): corrections are computed from
     /// the state at the start of the step, then commanded. A UAV already avoiding whose
-    /// correction is negligible keeps its command; the sense is the side of its unresolved
-    /// trajectory the correction moves it to.
+    /// correction is negligible keeps its command. The sense logged is the direction the UAV
+    /// flies to its target (the correction's sign when the target is its altitude): for a UAV
+    /// on a climbing route told to climb less, `climb` with a lower target.
     ///
     /// # Complexity
-    /// O(n + alerts·n): the intruder lookup of each command scans the alerts.
+    /// O(n + conflicts + alerts·n): the intruder lookup of each command scans the alerts.
     fn resolve(&mut self, ctx: &mut StepContext<'_>) {
-        let corrections = vertical_corrections(ctx.traffic, ctx.uavs, ctx.network, ctx.params);
+        let pairs = self.conflicts.update(ctx.traffic, ctx.network, ctx.params);
+        let corrections = vertical_corrections(ctx.traffic, ctx.uavs, pairs, ctx.params);
         let commands: Vec<(usize, VerticalCommand)> = corrections
             .iter()
             .enumerate()
-            .filter_map(|(k, c)| c.as_ref().and_then(|c| correction_command(ctx, k, c, false)).map(|cmd| (k, cmd)))
+            .filter_map(|(k, c)| {
+                c.as_ref()
+                    .and_then(|c| correction_command(ctx, k, c, false))
+                    .map(|cmd| (k, cmd))
+            })
             .collect();
         for (k, cmd) in commands {
             if ctx.uavs[k].mode != Mode::Arrived {

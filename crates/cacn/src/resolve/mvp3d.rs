@@ -14,11 +14,17 @@
 //!   new relative track is tangent to the protected circle instead of grazing inside it. A
 //!   (near) head-on conflict, |d_cpa| ≈ 0, has no direction: BlueSky sets d_cpa perpendicular
 //!   to d, a fixed small length, which sends both UAVs to their own left. Each UAV of the pair
-//!   takes the whole horizontal correction (BlueSky halves only the vertical one).
+//!   takes the whole horizontal correction (BlueSky halves only the vertical one), except that a
+//!   UAV reaching its goal before the CPA keeps its route ([`super::responsibility`]).
 //! - vertical: as [`super::mvp`] (the corrected, opposite-sense vertical part, half each).
 //!
-//! The horizontal correction is flown as a track change at constant ground speed (BlueSky's
-//! heading-only mode; the motion model has constant speed), at most at the pitch-rate limit
+//! The conflicts are those of `mvp`: the alerts, kept until resolved (BlueSky's `resopairs`).
+//!
+//! BlueSky computes both components for every conflict; which are flown depends on its
+//! switches: the class default (`swresohoriz`) flies the horizontal one only, as heading and
+//! speed, `RMETHH OFF` with `RMETHV OFF` flies both. `mvp3d` flies both. The horizontal
+//! correction is flown as a track change at constant ground speed (BlueSky's heading-only
+//! mode, `RMETHH HDG`; the motion model has constant speed), at most at the pitch-rate limit
 //! taken as turn-rate limit (the model has no turn dynamics). The new track is held while the
 //! UAV avoids; the simulator's return rule ends it, and the return flies direct to the goal
 //! from where the UAV is (BlueSky resumes navigation direct to the active waypoint), so the
@@ -30,7 +36,9 @@
 //! resolver (the simulator's count of traffic-alert episodes) therefore sees the goal heading,
 //! not the held track.
 
-use super::mvp::{correction_command, vertical_corrections};
+use super::mvp::{
+    ConflictSet, MIN_CORRECTION_M, correction_command, responsibility, vertical_corrections,
+};
 use super::{Resolver, StepContext};
 use crate::detect::AlertThresholds;
 use crate::math::{EPS_SQ, Real, Vec2, horizontal};
@@ -47,7 +55,8 @@ const TRACK_TOL_RAD: Real = 1e-3;
 const HEAD_ON_FRACTION: Real = 1e-3;
 
 /// The horizontal MVP velocity change of the first UAV `i` of conflict (i, j) (m/s, east and
-/// north); the second's is the opposite.
+/// north); the second's is the opposite. Zero when the miss at CPA would move by less than
+/// half a metre (as for the vertical part), so a resolved pair is not re-commanded.
 ///
 /// # Complexity
 /// O(1).
@@ -84,6 +93,9 @@ pub fn horizontal_correction(traffic: &Traffic, i: usize, j: usize, params: &Par
     } else {
         intrusion
     };
+    if push < MIN_CORRECTION_M {
+        return Vec2::ZERO;
+    }
     // The first UAV moves against the intruder's miss vector, away from it.
     -miss * push / (t * miss_len)
 }
@@ -100,6 +112,8 @@ fn wrap(a: Real) -> Real {
 pub struct Mvp3dResolver {
     /// The track each avoiding UAV holds (rad), `None` for the others.
     tracks: Vec<Option<Real>>,
+    /// The conflicts being resolved.
+    conflicts: ConflictSet,
 }
 
 impl Mvp3dResolver {
@@ -112,7 +126,7 @@ impl Mvp3dResolver {
 /// Puts UAV `k` on track `h` for this step and updates the traffic and the network.
 fn fly_track(ctx: &mut StepContext<'_>, k: usize, h: Real) {
     ctx.uavs[k].heading = h;
-    ctx.traffic.vel[k] = ctx.uavs[k].velocity();
+    ctx.traffic.refresh(k, &ctx.uavs[k]);
     ctx.network.update_node(ctx.traffic, k, ctx.params);
 }
 
@@ -136,12 +150,25 @@ impl Resolver for Mvp3dResolver {
                 _ => self.tracks[k] = None,
             }
         }
-        let vertical = vertical_corrections(ctx.traffic, ctx.uavs, ctx.network, ctx.params);
+        let pairs = self
+            .conflicts
+            .update(ctx.traffic, ctx.network, ctx.params)
+            .clone();
+        let vertical = vertical_corrections(ctx.traffic, ctx.uavs, &pairs, ctx.params);
         let mut dv_h = vec![Vec2::ZERO; n];
-        for &(i, j) in &ctx.network.alerts {
+        let th = AlertThresholds::from_params(ctx.params);
+        for &(i, j) in &pairs {
             let d = horizontal_correction(ctx.traffic, i, j, ctx.params);
-            dv_h[i] += d;
-            dv_h[j] -= d;
+            // Each takes the whole horizontal correction (BlueSky), but a UAV leaving first
+            // keeps its route.
+            let t_cpa = ctx.traffic.geometry(i, j, &th).cpa.t_cpa;
+            let split = responsibility(ctx.traffic, ctx.uavs, i, j, t_cpa);
+            if split.first > 0.0 {
+                dv_h[i] += d;
+            }
+            if split.first < 1.0 {
+                dv_h[j] -= d;
+            }
         }
         let max_turn = ctx.params.pitch_step_max();
         let mut plan = Vec::new();

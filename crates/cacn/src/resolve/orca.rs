@@ -19,24 +19,33 @@
 //! interval (w_lo, w_hi) of relative vertical speeds w = v_Az − v_Bz (VO^τ is convex), u is the
 //! step from the current w to the nearer end, n its direction, and each half-space becomes a
 //! half-line on A's vertical speed, v_z ≥ v_Az + u/2 or v_z ≤ v_Az + u/2; B's is the mirror
-//! image. A tie of the two ends (the level co-altitude pair) sends the lower index up. The
-//! half-lines of all of A's neighbours are intersected with the hard limits (the pitch bound,
-//! and the floor and the ceiling within one step); the vertical speed nearest the route's one
-//! (A's preferred velocity) is taken, or the middle of the tightest bounds (least maximal
-//! violation) when they cross.
+//! image (a UAV reaching its goal before the CPA takes no share and the other the whole,
+//! [`super::responsibility`]). A tie of the two ends (the level co-altitude pair) sends the
+//! lower index up. The half-lines of all of A's neighbours are intersected with the hard limits
+//! (the pitch bound, and the floor and the ceiling within one step); the vertical speed nearest
+//! the route's one (A's preferred velocity) is taken, or the middle of the tightest bounds
+//! (least maximal violation) when they cross.
 //!
-//! Parameters: τ = T_TA, r = m·S (the margin m of every resolver, so the optimum, which lies on
-//! the boundary of VO^τ, is not exactly the separation), and the colliding case of ORCA
-//! (inside r already) uses collision times from one step on. UAVs in traffic alert are
-//! commanded; the constraints come from every neighbour that could come within r within τ. The
-//! chosen vertical speed is flown to the altitude it reaches when the most urgent intruder
-//! leaves the horizontal radius r (the obstacle assumes the speed is held that long), then held; the simulator's return rule brings the UAV back to its route. A UAV already
-//! avoiding whose vertical speed satisfies its constraints keeps its command.
+//! Parameters: τ = T_TA (cut at the first arrival of the pair: a UAV that has left collides
+//! with nothing), r = m·S (the margin m of every resolver, so the optimum, which lies on the
+//! boundary of VO^τ, is not exactly the separation), and the colliding case of ORCA (inside r
+//! already) uses collision times from one step on. UAVs in traffic alert are commanded; the
+//! constraints come from every neighbour that could come within r within τ. The chosen
+//! vertical speed is flown to the altitude it reaches when the most urgent intruder leaves the
+//! horizontal radius r (the obstacle assumes the speed is held that long), then held; the
+//! simulator's return rule brings the UAV back to its route. A UAV already avoiding whose
+//! vertical speed satisfies its constraints keeps its command.
+//!
+//! Known limit: the half-and-half split is relative to the current velocities, so when a UAV
+//! is co-altitude with intruders on both sides of the index order (a converging circle), it is
+//! asked to climb and to descend at once; the least-violation choice then keeps it level until
+//! the neighbours' own manoeuvres break the tie. MVP, which sums the corrections instead, fans
+//! such a group out at once.
 
 use super::maneuver::most_urgent_intruder;
-use super::mvp::sense_of;
+use super::mvp::{command_rate, responsibility, sense_of, time_to_goal};
 use super::{Resolver, StepContext};
-use crate::detect::interval_within;
+use crate::detect::{horizontal_cpa, interval_within};
 use crate::math::{EPS_SQ, Real, Vec3, horizontal};
 use crate::motion::{Mode, Uav, VerticalCommand};
 use crate::network::Traffic;
@@ -74,7 +83,13 @@ const TIE: Real = 1e-9;
 /// let (lo, hi) = vertical_velocity_obstacle(Vec3::new(1000.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), 38.5, 1.0, 60.0).unwrap();
 /// assert!((hi - 0.7706).abs() < 1e-3 && (lo + hi).abs() < 1e-12);
 /// ```
-pub fn vertical_velocity_obstacle(p: Vec3, rel: Vec3, radius: Real, t_min: Real, horizon: Real) -> Option<(Real, Real)> {
+pub fn vertical_velocity_obstacle(
+    p: Vec3,
+    rel: Vec3,
+    radius: Real,
+    t_min: Real,
+    horizon: Real,
+) -> Option<(Real, Real)> {
     let flat = |x: Vec3| Vec3::new(x.x, x.y, 0.0);
     let (ph, ah) = (flat(p), flat(rel));
     let (t_in, t_out) = interval_within(ph, -ah, radius, horizon)?;
@@ -141,20 +156,39 @@ pub enum VerticalHalfLine {
 }
 
 /// ORCA's half-line on the vertical speed of UAV `a` induced by UAV `b` (module docs), or
-/// `None` when no vertical speed brings them within m·S within T_TA.
+/// `None` when no vertical speed brings them within m·S within T_TA (or before one of them
+/// arrives), or when `a` arrives first and leaves the avoidance to `b`
+/// ([`super::responsibility`]; otherwise each takes half).
 ///
 /// # Complexity
 /// O(1).
-pub fn orca_half_line(traffic: &Traffic, a: usize, b: usize, params: &Params) -> Option<VerticalHalfLine> {
+pub fn orca_half_line(
+    traffic: &Traffic,
+    uavs: &[Uav],
+    a: usize,
+    b: usize,
+    params: &Params,
+) -> Option<VerticalHalfLine> {
     let p = traffic.pos[b] - traffic.pos[a];
     let rel = traffic.vel[a] - traffic.vel[b];
     let radius = params.margin * params.separation_m;
-    let (lo, hi) = vertical_velocity_obstacle(p, rel, radius, params.step_s, params.t_ta_s)?;
+    // A neighbour that has left, or A itself once arrived, collides with nothing: the horizon
+    // ends at the first arrival.
+    let horizon = params
+        .t_ta_s
+        .min(time_to_goal(traffic, uavs, a))
+        .min(time_to_goal(traffic, uavs, b));
+    let (lo, hi) = vertical_velocity_obstacle(p, rel, radius, params.step_s, horizon)?;
+    let t_cpa = horizontal_cpa(horizontal(p), horizontal(-rel)).t_cpa;
+    let share = responsibility(traffic, uavs, a, b, t_cpa).first;
+    if share == 0.0 {
+        return None;
+    }
     let (w, va) = (rel.z, traffic.vel[a].z);
     Some(if w <= lo {
-        VerticalHalfLine::AtMost(va + (lo - w) / 2.0)
+        VerticalHalfLine::AtMost(va + (lo - w) * share)
     } else if w >= hi {
-        VerticalHalfLine::AtLeast(va + (hi - w) / 2.0)
+        VerticalHalfLine::AtLeast(va + (hi - w) * share)
     } else {
         let (up, down) = (hi - w, w - lo);
         let climb = if (up - down).abs() <= TIE * (hi - lo).max(1.0) {
@@ -163,9 +197,9 @@ pub fn orca_half_line(traffic: &Traffic, a: usize, b: usize, params: &Params) ->
             up < down
         };
         if climb {
-            VerticalHalfLine::AtLeast(va + up / 2.0)
+            VerticalHalfLine::AtLeast(va + up * share)
         } else {
-            VerticalHalfLine::AtMost(va - down / 2.0)
+            VerticalHalfLine::AtMost(va - down * share)
         }
     })
 }
@@ -176,7 +210,11 @@ pub fn orca_half_line(traffic: &Traffic, a: usize, b: usize, params: &Params) ->
 ///
 /// # Complexity
 /// O(constraints).
-pub fn choose_vertical_speed(constraints: &[VerticalHalfLine], preferred: Real, hard: (Real, Real)) -> Real {
+pub fn choose_vertical_speed(
+    constraints: &[VerticalHalfLine],
+    preferred: Real,
+    hard: (Real, Real),
+) -> Real {
     let (mut lo, mut hi) = (Real::NEG_INFINITY, Real::INFINITY);
     for c in constraints {
         match *c {
@@ -184,7 +222,11 @@ pub fn choose_vertical_speed(constraints: &[VerticalHalfLine], preferred: Real, 
             VerticalHalfLine::AtMost(b) => hi = hi.min(b),
         }
     }
-    let v = if lo > hi { 0.5 * (lo + hi) } else { preferred.clamp(lo, hi) };
+    let v = if lo > hi {
+        0.5 * (lo + hi)
+    } else {
+        preferred.clamp(lo, hi)
+    };
     v.clamp(hard.0, hard.1)
 }
 
@@ -228,7 +270,7 @@ impl Resolver for OrcaResolver {
             };
             let constraints: Vec<VerticalHalfLine> = (0..n)
                 .filter(|&b| b != k && ctx.traffic.active[b])
-                .filter_map(|b| orca_half_line(ctx.traffic, k, b, p))
+                .filter_map(|b| orca_half_line(ctx.traffic, ctx.uavs, k, b, p))
                 .collect();
             let uav = &ctx.uavs[k];
             let z = uav.pos.z;
@@ -267,7 +309,7 @@ impl Resolver for OrcaResolver {
                 VerticalCommand {
                     sense,
                     target_z,
-                    rate_mps: v.abs().clamp(1e-3, max_rate),
+                    rate_mps: command_rate(v.abs(), max_rate),
                     intruder: Some(j),
                     issued_at: ctx.t,
                 },

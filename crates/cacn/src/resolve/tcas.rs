@@ -19,10 +19,20 @@
 //! the start of the step, as TCAS computes against the unaccelerated intruder, so a coordinated
 //! pair separates by up to 2·m·S. A sense blocked by the floor or the ceiling (its target is
 //! not beyond the UAV's altitude) is not flown; the other UAV's advisory, which alone gives
-//! m·S, resolves the pair.
+//! m·S, resolves the pair. A UAV that reaches its goal before the CPA keeps its route and the
+//! other resolves alone, against the intruder's altitude at that arrival
+//! ([`super::responsibility`]).
+//!
+//! Multi-threat: only the most urgent intruder is resolved, and the advisory follows it when it
+//! changes. Tried and dropped: keeping the intruder of the advisory in force among the threats
+//! until the encounter is over, with a target clearing every threat (TCAS's multi-threat
+//! logic, simplified). It halves the alert episodes (fewer advisories flapping between two
+//! intruders) but the targets that clear several threats at once are large level changes that
+//! run into third UAVs with little warning: five to seven times the losses of separation
+//! (50 to 75 against 10 over six of the paper's 48-UAV random circles).
 
 use super::maneuver::{most_urgent_intruder, predicted_altitude};
-use super::mvp::LEVEL_TIE_M;
+use super::mvp::{LEVEL_TIE_M, command_rate, responsibility};
 use super::{Resolver, StepContext};
 use crate::detect::interval_within;
 use crate::math::{Real, Vec3};
@@ -39,8 +49,11 @@ pub struct Encounter {
     pub intruder: usize,
     /// Modified tau, or the time to CPA when not closing (s): the processing order.
     pub urgency: Real,
-    /// Horizontal time to CPA (s).
+    /// Until when the encounter matters (s): the horizontal CPA, or the arrival of the UAV that
+    /// leaves first ([`super::responsibility`]).
     pub t_cpa: Real,
+    /// Whether this UAV reaches its goal first, before the CPA: it keeps its route.
+    pub leaves_first: bool,
     /// When the pair comes horizontally within m·max(DMOD, S) (s; 0 if it is).
     pub t_close: Real,
     /// The intruder's altitude now (m).
@@ -57,13 +70,15 @@ pub fn encounter(ctx: &StepContext<'_>, k: usize) -> Option<Encounter> {
     let v = ctx.traffic.vel[j] - ctx.traffic.vel[k];
     let flat = |x: Vec3| Vec3::new(x.x, x.y, 0.0);
     let radius = p.margin * p.dmod_m.max(p.separation_m);
-    let t_cpa = g.cpa.t_cpa;
+    let split = responsibility(ctx.traffic, ctx.uavs, k, j, g.cpa.t_cpa);
+    let t_cpa = split.until_s;
     let t_close = interval_within(flat(r), flat(v), radius, p.t_net()).map_or(t_cpa, |(a, _)| a);
     Some(Encounter {
         own: k,
         intruder: j,
-        urgency: g.tau_mod.unwrap_or(t_cpa),
+        urgency: g.tau_mod.unwrap_or(g.cpa.t_cpa),
         t_cpa,
+        leaves_first: split.first == 0.0,
         t_close,
         intruder_z: ctx.traffic.pos[j].z,
         intruder_z_cpa: predicted_altitude(&ctx.uavs[j], ctx.traffic.vel[j].z, t_cpa),
@@ -73,7 +88,8 @@ pub fn encounter(ctx: &StepContext<'_>, k: usize) -> Option<Encounter> {
 /// The target altitude of sense `s` against the encounter: the intruder's altitude at CPA
 /// ± m·S, within the floor and the ceiling.
 fn target_of(e: &Encounter, s: Sense, p: &Params) -> Real {
-    (e.intruder_z_cpa + s.sign() * p.margin * p.separation_m).clamp(p.min_altitude_m, p.max_altitude_m)
+    (e.intruder_z_cpa + s.sign() * p.margin * p.separation_m)
+        .clamp(p.min_altitude_m, p.max_altitude_m)
 }
 
 /// The sense that does not cross the intruder's current altitude, if the two are not level.
@@ -123,6 +139,9 @@ pub fn choose_sense(own_z: Real, max_rate: Real, e: &Encounter, p: &Params) -> S
 /// The advisory of one encounter, or `None` when none is needed or none can be flown.
 fn advisory(ctx: &StepContext<'_>, e: &Encounter) -> Option<VerticalCommand> {
     let p = ctx.params;
+    if e.leaves_first {
+        return None;
+    }
     let own = &ctx.uavs[e.own];
     let other = &ctx.uavs[e.intruder];
     let against = |u: &crate::motion::Uav, target: usize| {
@@ -149,7 +168,10 @@ fn advisory(ctx: &StepContext<'_>, e: &Encounter) -> Option<VerticalCommand> {
     Some(VerticalCommand {
         sense,
         target_z,
-        rate_mps: ((target_z - own.pos.z).abs() / e.t_close.max(p.step_s)).clamp(1e-3, max_rate),
+        rate_mps: command_rate(
+            (target_z - own.pos.z).abs() / e.t_close.max(p.step_s),
+            max_rate,
+        ),
         intruder: Some(e.intruder),
         issued_at: ctx.t,
     })
