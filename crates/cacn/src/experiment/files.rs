@@ -42,7 +42,7 @@ pub const PLOT_FILES: [&str; 5] = [
 /// The key columns of `results.csv` and `timing.csv`.
 const KEYS: [&str; 4] = ["size", "run", "seed", "method"];
 /// The wall-time columns of `timing.csv`.
-const TIMES: [&str; 3] = ["compute_s", "detect_s", "resolve_s"];
+const TIMES: [&str; 3] = super::table::TIMING_KEYS;
 
 fn write(
     dir: &Path,
@@ -335,8 +335,16 @@ fn describe(spec: &BatchSpec) -> String {
             altitude_m.0, altitude_m.1
         ),
     };
+    let shard = spec.shard.map_or(String::new(), |s| {
+        format!(
+            " This folder is shard {}/{}: {} of them.",
+            s.k,
+            s.n,
+            spec.scenarios().len()
+        )
+    });
     format!(
-        "{} scenarios: UAV counts {} × {} runs, {family}; methods {}; seed {}; cacn {}.\n",
+        "{} scenarios: UAV counts {} × {} runs, {family}; methods {}; seed {}; cacn {}.{shard}\n",
         spec.scenario_count(),
         spec.sizes
             .iter()
@@ -814,4 +822,64 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(BatchSpec, BatchResults), ExperimentEr
         timing,
     };
     Ok((whole, merged))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::run_batch;
+
+    fn temp_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("cacn-batch-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    fn tiny() -> BatchSpec {
+        BatchSpec {
+            sizes: vec![3],
+            runs: 2,
+            methods: vec!["degree".into(), "none".into()],
+            ..BatchSpec::default()
+        }
+    }
+
+    #[test]
+    fn written_folder_reads_back_to_the_same_results() {
+        let spec = tiny();
+        let results = run_batch(&spec, &|_| {}).unwrap();
+        let dir = temp_dir("roundtrip");
+        write_batch(&dir, &spec, &results).unwrap();
+        let (spec2, results2) = read_batch_dir(&dir).unwrap();
+        assert_eq!(spec2, spec);
+        assert_eq!(results2, results);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_folder_with_a_missing_or_altered_row_is_refused() {
+        let spec = tiny();
+        let results = run_batch(&spec, &|_| {}).unwrap();
+        let dir = temp_dir("altered");
+        write_batch(&dir, &spec, &results).unwrap();
+        let path = dir.join(RESULTS_FILE);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        std::fs::write(&path, lines[..lines.len() - 1].join("\n") + "\n").unwrap();
+        let err = read_batch_dir(&dir).unwrap_err().to_string();
+        assert!(
+            err.contains("3 rows") && err.contains("calls for 4"),
+            "{err}"
+        );
+        let swapped = text.replacen(",degree,", ",none,", 1);
+        std::fs::write(&path, swapped).unwrap();
+        let err = read_batch_dir(&dir).unwrap_err().to_string();
+        assert!(err.contains("line 2") && err.contains("expected"), "{err}");
+        std::fs::write(dir.join(BATCH_FILE), "{\"sizes\": [3]}").unwrap();
+        assert!(matches!(
+            read_batch_dir(&dir),
+            Err(ExperimentError::Input { .. })
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -338,6 +338,10 @@ pub enum ExperimentError {
         /// UAVs placed.
         placed: usize,
     },
+    /// A run failed: the simulation panicked (a bug, reported with the scenario and method so
+    /// that it can be replayed with `cacn run`).
+    #[error("{0}")]
+    Run(String),
     /// A plot could not be written.
     #[cfg(feature = "plot")]
     #[error(transparent)]

@@ -131,7 +131,7 @@ pub fn scenario_for(
 ///
 /// # Errors
 /// [`ExperimentError::Input`] for an invalid spec, [`ExperimentError::Generate`] if a
-/// scenario cannot be generated, [`ExperimentError::Input`] naming the run if one panics.
+/// scenario cannot be generated, [`ExperimentError::Run`] naming the run if one panics.
 ///
 /// # Complexity
 /// (number of scenarios) × (methods) simulations, spread over the pool's threads.
@@ -156,10 +156,9 @@ pub fn run_batch(
             let method = &spec.methods[m];
             let seed = scenario.params.seed;
             let summary = fly(scenario, method, seed).map_err(|message| {
-                ExperimentError::input(
-                    None,
-                    format!("{method} on scenario {size} UAVs, run {run} (seed {seed}) failed: {message}"),
-                )
+                ExperimentError::Run(format!(
+                    "{method} on the scenario of {size} UAVs, run {run} (seed {seed}) failed: {message}"
+                ))
             })?;
             let row = ResultRow {
                 size: *size,

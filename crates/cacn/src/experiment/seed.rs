@@ -10,7 +10,10 @@ fn mix(mut z: u64) -> u64 {
 }
 
 /// The seed of scenario (`size`, `run`) of a batch with base seed `seed`:
-/// `mix(mix(mix(seed) ^ size) ^ run)`, with `mix` the SplitMix64 finaliser.
+/// `mix(mix(mix(seed) ^ size) ^ run) >> 1`, with `mix` the SplitMix64 finaliser. The shift
+/// keeps it below 2⁶³, so that it can be written as `params.seed` of a TOML scenario file
+/// (TOML integers are signed 64-bit) and the scenario replayed with `cacn generate` and
+/// `cacn run`.
 ///
 /// It depends on nothing else (not the other sizes, the number of runs, the methods, the
 /// shard or the thread), so a scenario is the same in every batch that contains it, and
@@ -24,7 +27,7 @@ fn mix(mut z: u64) -> u64 {
 /// assert_ne!(scenario_seed(1, 24, 1), scenario_seed(2, 24, 1));
 /// ```
 pub fn scenario_seed(seed: u64, size: usize, run: usize) -> u64 {
-    mix(mix(mix(seed) ^ size as u64) ^ run as u64)
+    mix(mix(mix(seed) ^ size as u64) ^ run as u64) >> 1
 }
 
 #[cfg(test)]
@@ -40,7 +43,9 @@ mod tests {
         let mut seen = std::collections::BTreeSet::new();
         for size in [24, 30, 36, 42, 48] {
             for run in 1..=100 {
-                assert!(seen.insert(scenario_seed(1, size, run)));
+                let s = scenario_seed(1, size, run);
+                assert!(s <= i64::MAX as u64);
+                assert!(seen.insert(s));
             }
         }
     }
