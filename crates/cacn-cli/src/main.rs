@@ -30,6 +30,12 @@ enum Command {
     Batch(cmd::batch::Args),
     /// Per-pair detection quantities per time of a DAIDALUS .daa trace or a scenario, as CSV.
     Detect(cmd::detect::Args),
+    /// A scenario of a standard encounter family (head-on, crossing, circle, grid…).
+    Generate(cmd::generate::Args),
+    /// Import a scenario of another tool (BlueSky .scn) as a cacn scenario file.
+    Import(cmd::import::Args),
+    /// Print the JSON Schema of scenario files, for editors.
+    Schema(cmd::schema::Args),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +53,9 @@ fn main() -> ExitCode {
         Command::Validate(a) => cmd::validate::run(a),
         Command::Batch(a) => cmd::batch::run(a),
         Command::Detect(a) => cmd::detect::run(a),
+        Command::Generate(a) => cmd::generate::run(a),
+        Command::Import(a) => cmd::import::run(a),
+        Command::Schema(a) => cmd::schema::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -33,6 +33,7 @@ pub fn case_study() -> Scenario {
     };
     Scenario {
         name: Some("case-study".to_string()),
+        origin: None,
         params: Params::default(),
         uavs: vec![
             uav("UAV1", [876.27, 6123.72, 695.67], [2431.9, 4568.09, 695.67]),

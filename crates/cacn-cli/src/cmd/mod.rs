@@ -3,5 +3,8 @@
 pub mod batch;
 pub mod demo;
 pub mod detect;
+pub mod generate;
+pub mod import;
 pub mod run;
+pub mod schema;
 pub mod validate;

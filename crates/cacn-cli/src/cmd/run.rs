@@ -26,7 +26,7 @@ impl FromStr for MethodArg {
 /// Arguments of `cacn run`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Scenario file (.toml or .json).
+    /// Scenario file (.toml, .json, or a BlueSky .scn).
     pub scenario: PathBuf,
     /// Resolution method.
     #[arg(long, default_value = "contraction")]
@@ -37,16 +37,41 @@ pub struct Args {
     /// Output folder (default: cacn-out/SCENARIO-METHOD).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write trajectories.geojson (longitude, latitude, height when the scenario has an
+    /// origin; local metres otherwise).
+    #[arg(long)]
+    pub geojson: bool,
 }
 
 /// Loads and runs the scenario.
 pub fn run(args: Args) -> Result<(), CliError> {
     let scenario = cacn::scenario::load(&args.scenario).map_err(|e| CliError::input(e.to_string()))?;
-    execute(&scenario, &args.method.0, args.seed, args.out)
+    let extra = if args.geojson { Extra::GeoJson } else { Extra::None };
+    execute_with(&scenario, &args.method.0, args.seed, args.out, extra)
+}
+
+/// Optional outputs of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Extra {
+    /// The standard folder only.
+    None,
+    /// Also `trajectories.geojson`.
+    GeoJson,
 }
 
 /// Runs `scenario` with `method`, writes the output folder and prints the summary table.
 pub fn execute(scenario: &Scenario, method: &str, seed: Option<u64>, out: Option<PathBuf>) -> Result<(), CliError> {
+    execute_with(scenario, method, seed, out, Extra::None)
+}
+
+/// [`execute`], with the optional outputs of `extra`.
+pub fn execute_with(
+    scenario: &Scenario,
+    method: &str,
+    seed: Option<u64>,
+    out: Option<PathBuf>,
+    extra: Extra,
+) -> Result<(), CliError> {
     let mut scenario = scenario.clone();
     if let Some(seed) = seed {
         scenario.params.seed = seed;
@@ -57,6 +82,11 @@ pub fn execute(scenario: &Scenario, method: &str, seed: Option<u64>, out: Option
     let dir = out.unwrap_or_else(|| default_out_dir(scenario.display_name(), method));
     let mut written = cacn::output::write_run_files(&run, &dir).map_err(|e| io_error(&dir, e))?;
     written.extend(write_plots(&run, &dir)?);
+    if extra == Extra::GeoJson {
+        let path = dir.join("trajectories.geojson");
+        cacn::scenario::write_trajectories_geojson(&run, scenario.origin, &path).map_err(|e| io_error(&path, e))?;
+        written.push(path);
+    }
     let mut out = std::io::stdout().lock();
     let printed = print_summary(&run, &mut out).and_then(|()| {
         writeln!(out, "wrote {}", dir.display())?;

@@ -491,6 +491,7 @@ mod tests {
     fn head_on_scenario() -> Scenario {
         Scenario {
             name: Some("head-on".into()),
+            origin: None,
             params: Params::default(),
             uavs: vec![
                 UavSpec {

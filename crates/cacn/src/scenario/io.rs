@@ -7,8 +7,10 @@ use std::io::{self, Read};
 use std::path::Path;
 
 use super::Scenario;
+use super::bluesky;
 use super::error::{Problem, ScenarioError};
 use super::locate::{LineIndex, Tree};
+use super::raw::RawScenario;
 use super::validate::non_finite;
 
 /// The largest scenario file read (64 MiB, about a million UAVs): a guard against being
@@ -22,16 +24,20 @@ pub enum Format {
     Toml,
     /// JSON (`.json`), the same structure, for programs.
     Json,
+    /// A BlueSky scenario (`.scn`), imported by [`super::bluesky`]; read only.
+    BlueSky,
 }
 
 impl Format {
-    /// The format named by the file's extension (`.toml`, `.json`, any case), if any.
+    /// The format named by the file's extension (`.toml`, `.json`, `.scn`, any case), if any.
     pub fn from_extension(path: &Path) -> Option<Self> {
         let ext = path.extension()?.to_str()?;
         if ext.eq_ignore_ascii_case("toml") {
             Some(Format::Toml)
         } else if ext.eq_ignore_ascii_case("json") {
             Some(Format::Json)
+        } else if ext.eq_ignore_ascii_case("scn") {
+            Some(Format::BlueSky)
         } else {
             None
         }
@@ -54,14 +60,15 @@ impl fmt::Display for Format {
         f.write_str(match self {
             Format::Toml => "TOML",
             Format::Json => "JSON",
+            Format::BlueSky => "BlueSky",
         })
     }
 }
 
 /// Reads, parses and validates the scenario file at `path`.
 ///
-/// The format is chosen by the extension (`.toml`, `.json`), or else by
-/// [`Format::sniff`]. Errors name the file as given, with one [`Problem`] per fault: a file
+/// The format is chosen by the extension (`.toml`, `.json`, `.scn` for a BlueSky scenario,
+/// imported by [`super::bluesky`]), or else by [`Format::sniff`]. Errors name the file as given, with one [`Problem`] per fault: a file
 /// that cannot be read, is empty, is not UTF-8 text or holds binary data; the first syntax
 /// or type error (including misspelt keys) with its line and column; or else every
 /// semantic problem of [`Scenario::validate`], each located at its value in the file.
@@ -86,6 +93,9 @@ pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
 pub fn parse_str(text: &str, format: Format, origin: &str) -> Result<Scenario, ScenarioError> {
     let fail = |p: Problem| ScenarioError::single(origin, p);
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if format == Format::BlueSky {
+        return bluesky::import_str(text, origin);
+    }
     if text.trim().is_empty() {
         return Err(fail(Problem::new(
             "",
@@ -104,13 +114,15 @@ pub fn parse_str(text: &str, format: Format, origin: &str) -> Result<Scenario, S
                 .at(line, column),
         ));
     }
-    let scenario: Scenario = match format {
+    let raw: RawScenario = match format {
         Format::Toml => toml::from_str(text).map_err(|e| fail(toml_problem(text, &index, &e)))?,
         Format::Json => {
             serde_json::from_str(text).map_err(|e| fail(json_problem(text, &index, &e)))?
         }
+        Format::BlueSky => return bluesky::import_str(text, origin),
     };
-    let mut problems = scenario.validate();
+    let (scenario, placing) = raw.into_scenario();
+    let mut problems = placing.merge(scenario.validate());
     if problems.is_empty() {
         return Ok(scenario);
     }
@@ -344,7 +356,7 @@ fn explain(field: String, message: String, format: Format) -> (String, String) {
     if field == "uav" && message.contains("expected a sequence") {
         let hint = match format {
             Format::Toml => "write each UAV as a [[uav]] table (double brackets)",
-            Format::Json => "`uav` is an array of UAV objects",
+            Format::Json | Format::BlueSky => "`uav` is an array of UAV objects",
         };
         let message = format!("{message}: {hint}");
         return (field, message);

@@ -104,6 +104,8 @@ impl<'a> Tree<'a> {
                 &jsonc_parser::ParseOptions::default(),
             )
             .map_or(Tree::None, |r| Tree::Json(r.value)),
+            // The importer locates its own problems.
+            Format::BlueSky => Tree::None,
         }
     }
 

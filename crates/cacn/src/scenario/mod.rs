@@ -8,6 +8,11 @@
 //! and column ([`ScenarioError`]). [`to_toml_string`] and [`to_json_string`] write a
 //! scenario back; [`describe`] summarises one for people.
 //!
+//! Positions are `[x, y, z]` metres (local east-north-up) or, with an `[origin]` table,
+//! `{ lat_deg, lon_deg, alt_m }` on WGS-84. A BlueSky `.scn` file is read too ([`bluesky`],
+//! chosen by the extension or [`Format::BlueSky`]); [`json_schema`] describes the file format
+//! for editors; [`trajectories_geojson`] puts a run back on a map.
+//!
 //! ```
 //! use cacn::scenario::{Format, parse_str, to_json_string};
 //!
@@ -35,22 +40,29 @@
 //! assert!(bad.to_string().starts_with("bad.toml:2:6: uav[0].id: id must not be empty"));
 //! ```
 
+pub mod bluesky;
 mod describe;
 mod error;
+pub mod geojson;
 mod io;
 mod locate;
+mod raw;
+pub mod schema;
 #[cfg(test)]
 mod tests;
 mod validate;
 
 use serde::{Deserialize, Serialize};
 
+use crate::geo::GeoPoint;
 use crate::math::{Real, Vec3};
 use crate::params::Params;
 
 pub use describe::describe;
 pub use error::{Problem, ScenarioError};
+pub use geojson::{trajectories_geojson, write_trajectories_geojson};
 pub use io::{Format, MAX_FILE_BYTES, load, parse_str, to_json_string, to_toml_string};
+pub use schema::json_schema;
 
 /// One UAV of a scenario: a straight route from `start` to `goal` (metres, local ENU).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -68,12 +80,23 @@ pub struct UavSpec {
 }
 
 /// A complete scenario: parameters and UAVs.
+///
+/// Positions are always metres in the local ENU frame. A file may give them as WGS-84
+/// `{ lat_deg, lon_deg, alt_m }` instead, with an `[origin]`: they are converted on reading
+/// ([`crate::geo::geodetic_to_enu`], exact, then rounded to the micrometre so that a metric
+/// scenario written geographically reads back bit for bit) and the origin is kept, so outputs can be put back
+/// on a map ([`trajectories_geojson`]). Deserialising with serde directly accepts both forms
+/// too; [`parse_str`] does the same with every problem located.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, try_from = "raw::RawScenario")]
 pub struct Scenario {
     /// A human-readable name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
+    /// The geographic point at the origin of the local frame (`[origin]` in a file), when the
+    /// scenario is anchored on the Earth; `None` for a purely local scenario.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<GeoPoint>,
     /// Parameters; every key optional.
     #[serde(default)]
     pub params: Params,

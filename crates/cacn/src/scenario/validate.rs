@@ -16,7 +16,8 @@ const MAX_PAIR_PROBLEMS: usize = 100;
 
 impl Scenario {
     /// Every problem of the scenario, without locations (see [`super::load`] for located
-    /// ones). Empty means valid: every number finite and within its range, at least one UAV,
+    /// ones). Empty means valid: every number finite and within its range (an origin's
+    /// latitude within ±90°), at least one UAV,
     /// ids non-empty and unique, starts and goals between the altitude limits, each route no
     /// steeper than the pitch bound, and no two UAVs starting closer than the separation.
     ///
@@ -30,6 +31,18 @@ impl Scenario {
         let mut c = Checker {
             problems: non_finite(self),
         };
+        if let Some(o) = self.origin
+            && o.lat_deg.is_finite()
+            && o.lat_deg.abs() > 90.0
+        {
+            c.push(
+                "origin.lat_deg",
+                format!(
+                    "latitude must be within [-90, 90] degrees, got {}",
+                    o.lat_deg
+                ),
+            );
+        }
         let limits = check_params(&mut c, &self.params);
         check_uavs(&mut c, self, limits);
         c.problems
@@ -72,6 +85,15 @@ pub(super) fn non_finite(s: &Scenario) -> Vec<Problem> {
     for (name, v) in params {
         if let Some(v) = v {
             check(&|| format!("params.{name}"), v);
+        }
+    }
+    if let Some(o) = s.origin {
+        for (name, v) in [
+            ("lat_deg", o.lat_deg),
+            ("lon_deg", o.lon_deg),
+            ("alt_m", o.alt_m),
+        ] {
+            check(&|| format!("origin.{name}"), v);
         }
     }
     for (i, u) in s.uavs.iter().enumerate() {

@@ -1,0 +1,101 @@
+//! `cacn import bluesky FILE.scn`: a BlueSky scenario as a cacn scenario file.
+//!
+//! What is read and how units convert: [`cacn::scenario::bluesky`] (and `docs/scenarios.md`).
+
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use cacn::scenario::bluesky::{ImportOptions, NAUTICAL_MILE_M, import_str_with};
+use cacn::scenario::{Format, Scenario, to_json_string, to_toml_string};
+
+use crate::error::{CliError, io_error};
+
+/// Arguments of `cacn import`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The format of the file to import.
+    #[command(subcommand)]
+    pub source: Source,
+}
+
+/// The formats `cacn import` reads.
+#[derive(clap::Subcommand, Debug)]
+pub enum Source {
+    /// A BlueSky scenario (.scn): CRE, DEST, ADDWPT, ZONER, ZONEDH, DTLOOK at t = 0.
+    Bluesky(BlueskyArgs),
+}
+
+/// Arguments of `cacn import bluesky`.
+#[derive(clap::Args, Debug)]
+pub struct BlueskyArgs {
+    /// The BlueSky scenario file.
+    pub file: PathBuf,
+    /// Output file, TOML unless it ends in .json [default: standard output, TOML].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Distance of the goal along the heading of an aircraft without DEST or ADDWPT
+    /// (nautical miles).
+    #[arg(long = "goal-distance-nm", default_value_t = 10.0)]
+    pub goal_distance_nm: f64,
+}
+
+/// Imports the file and writes the scenario.
+pub fn run(args: Args) -> Result<(), CliError> {
+    match args.source {
+        Source::Bluesky(a) => bluesky(a),
+    }
+}
+
+fn bluesky(a: BlueskyArgs) -> Result<(), CliError> {
+    if !(a.goal_distance_nm.is_finite() && a.goal_distance_nm > 0.0) {
+        return Err(CliError::input(format!(
+            "--goal-distance-nm must be a finite number > 0, got {}",
+            a.goal_distance_nm
+        )));
+    }
+    let options = ImportOptions {
+        goal_distance_m: a.goal_distance_nm * NAUTICAL_MILE_M,
+    };
+    let name = a.file.display().to_string();
+    let bytes = std::fs::read(&a.file).map_err(|e| CliError::input(format!("{name}: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        CliError::input(format!(
+            "{name}: not UTF-8 text (byte {} of the file): not a BlueSky scenario",
+            e.utf8_error().valid_up_to()
+        ))
+    })?;
+    let scenario =
+        import_str_with(&text, &name, &options).map_err(|e| CliError::input(e.to_string()))?;
+    write_scenario(&scenario, a.out.as_deref())
+}
+
+/// Writes `scenario` to `out` (TOML, or JSON for a `.json` name) or to standard output.
+pub fn write_scenario(scenario: &Scenario, out: Option<&Path>) -> Result<(), CliError> {
+    let json = out.is_some_and(|p| Format::from_extension(p) == Some(Format::Json));
+    let text = if json {
+        to_json_string(scenario)
+    } else {
+        to_toml_string(scenario)
+    }
+    .map_err(|e| CliError::other(e.to_string()))?;
+    match out {
+        Some(path) => {
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
+            }
+            std::fs::write(path, text).map_err(|e| io_error(path, e))
+        }
+        None => {
+            let mut stdout = io::stdout().lock();
+            match stdout
+                .write_all(text.as_bytes())
+                .and_then(|()| stdout.flush())
+            {
+                Err(e) if e.kind() != io::ErrorKind::BrokenPipe => {
+                    Err(CliError::other(format!("cannot write to stdout: {e}")))
+                }
+                _ => Ok(()),
+            }
+        }
+    }
+}

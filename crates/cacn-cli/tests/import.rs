@@ -1,0 +1,230 @@
+//! `cacn import bluesky`, `cacn run FILE.scn`, `cacn run --geojson` and `cacn schema` run as a
+//! user would, and malformed .scn, TOML and JSON files: exit 2 with every problem named with
+//! its line.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn cacn(args: &[&str], dir: &Path) -> Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_cacn"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the cacn binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !stderr.contains("panicked"),
+        "cacn {args:?} panicked:\n{stderr}"
+    );
+    out
+}
+
+fn ok(args: &[&str], dir: &Path) -> String {
+    let out = cacn(args, dir);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "cacn {args:?}:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Runs `cacn validate` on a file `name` holding `text`; expects exit 2 and returns stderr.
+fn invalid(dir: &Path, name: &str, text: &str) -> String {
+    std::fs::write(dir.join(name), text).unwrap();
+    let out = cacn(&["validate", name], dir);
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+    stderr
+}
+
+const HEAD_ON: &str = "\
+00:00:00.00>ZONER 0.05
+00:00:00.00>ZONEDH 100
+00:00:00.00>CRE A,M600,52.0,4.0,90,FL004,20
+00:00:00.00>CRE B M600 52.0 4.03 270 400 20
+00:00:00.00>OP
+";
+
+#[test]
+fn bluesky_file_imports_and_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    std::fs::write(dir.join("pair.scn"), HEAD_ON).unwrap();
+    let toml = ok(&["import", "bluesky", "pair.scn"], dir);
+    assert!(
+        toml.contains("[origin]") && toml.contains("lat_deg = 52.0"),
+        "{toml}"
+    );
+    assert!(
+        toml.contains("dmod_m = 92.60000000000001") || toml.contains("dmod_m = 92.6"),
+        "{toml}"
+    );
+    assert!(
+        toml.contains(&format!("speed_mps = {:?}", 20.0 * 1852.0 / 3600.0)),
+        "{toml}"
+    );
+    ok(
+        &["import", "bluesky", "pair.scn", "--out", "pair.json"],
+        dir,
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("pair.json")).unwrap()).unwrap();
+    assert_eq!(json["uav"][1]["id"], "B");
+    let printed = ok(&["validate", "pair.scn"], dir);
+    assert!(printed.contains("UAVs: 2"), "{printed}");
+    ok(&["run", "pair.scn", "--out", "out", "--geojson"], dir);
+    let geo: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("out/trajectories.geojson")).unwrap(),
+    )
+    .unwrap();
+    let c = &geo["features"][0]["geometry"]["coordinates"][0];
+    assert!((c[0].as_f64().unwrap() - 4.0).abs() < 1e-9, "{c}");
+    assert!((c[1].as_f64().unwrap() - 52.0).abs() < 1e-9, "{c}");
+    assert!((c[2].as_f64().unwrap() - 121.92).abs() < 1e-3, "{c}");
+    assert!(dir.join("out/summary.json").exists());
+}
+
+#[test]
+fn geojson_of_a_metric_scenario_is_local_with_a_note() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    ok(&["generate", "head-on", "--out", "h.toml"], dir);
+    ok(&["run", "h.toml", "--out", "o", "--geojson"], dir);
+    let geo: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("o/trajectories.geojson")).unwrap())
+            .unwrap();
+    assert!(
+        geo["properties"]["crs_note"]
+            .as_str()
+            .unwrap()
+            .contains("local metres")
+    );
+    assert_eq!(geo["features"][0]["geometry"]["coordinates"][0][0], -1000.0);
+    // Without the flag, no GeoJSON.
+    ok(&["run", "h.toml", "--out", "p"], dir);
+    assert!(!dir.join("p/trajectories.geojson").exists());
+}
+
+#[test]
+fn malformed_bluesky_file_names_every_problem_with_its_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = "\
+00:00:00.00>CRE A,B738,52,4,90,FL050,abc
+00:00:00.00>CRE A2,B738,52,4.5,90,FL050,M0.8
+00:00:00.00>ALT A2 FL100
+00:00:30.00>CRE C,B738,52,4.1,270,5000,250
+00:00:00.00>ZONER 1 A2
+00:00:00.00>DEST Q 52 4
+00:00:00.00>DEST A2 EHAM
+12:xx:00>OP
+";
+    let e = invalid(tmp.path(), "bad.scn", text);
+    for (line, what) in [
+        (1, "CRE.spd: expected a speed in knots"),
+        (2, "Mach"),
+        (3, "command `ALT` is not supported"),
+        (4, "t = 30 s"),
+        (5, "ZONER"),
+        (6, "no aircraft Q"),
+        (7, "navigation database"),
+        (8, "bad timestamp"),
+    ] {
+        let l = e
+            .lines()
+            .find(|l| {
+                l.starts_with(&format!("cacn: bad.scn:{line}:"))
+                    || l.starts_with(&format!("bad.scn:{line}:"))
+            })
+            .unwrap_or_else(|| panic!("no problem on line {line}:\n{e}"));
+        assert!(l.contains(what), "line {line}: {l}");
+    }
+    // `import` reports the same.
+    let out = cacn(&["import", "bluesky", "bad.scn"], tmp.path());
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(String::from_utf8(out.stderr).unwrap(), e);
+    let out = cacn(&["run", "bad.scn"], tmp.path());
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn malformed_toml_and_json_name_every_problem_with_its_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let toml = "\
+[origin]
+lat_deg = 52.0
+lon_deg = 4.0
+alt_m = 0.0
+[params]
+step_s = -1.0
+[[uav]]
+id = \"A\"
+start = { lat_deg = 52.0, lon_deg = 4.0, alt_m = 100.0 }
+goal = { lat_deg = 152.0, lon_deg = 4.0, alt_m = 100.0 }
+speed_mps = 0.0
+[[uav]]
+id = \"A\"
+start = [0.0, 0.0, 100.0]
+goal = [0.0, 0.0, 100.0]
+";
+    let e = invalid(tmp.path(), "bad.toml", toml);
+    for (line, field) in [
+        (6, "params.step_s"),
+        (10, "uav[0].goal.lat_deg"),
+        (11, "uav[0].speed_mps"),
+        (13, "uav[1].id"),
+        (15, "uav[1].goal"),
+    ] {
+        assert!(
+            e.lines()
+                .any(|l| l.contains(&format!("bad.toml:{line}:")) && l.contains(field)),
+            "{field} on line {line}:\n{e}"
+        );
+    }
+    let json = r#"{
+  "uav": [
+    { "id": "A", "start": { "lat_deg": 52.0, "lon_deg": 4.0, "alt_m": 100.0 }, "goal": [1000, 0, 100] },
+    { "id": "", "start": [0, 500, 100], "goal": [1000, 500, 100] }
+  ]
+}
+"#;
+    let e = invalid(tmp.path(), "bad.json", json);
+    assert!(
+        e.lines().any(|l| l.contains("bad.json:3:")
+            && l.contains("uav[0].start")
+            && l.contains("[origin]")),
+        "{e}"
+    );
+    assert!(
+        e.lines()
+            .any(|l| l.contains("bad.json:4:") && l.contains("uav[1].id")),
+        "{e}"
+    );
+    // A position of the wrong shape: a syntax-level error, located.
+    let e = invalid(
+        tmp.path(),
+        "shape.toml",
+        "[[uav]]\nid = \"A\"\nstart = [0.0, 0.0]\ngoal = [1.0, 0.0, 0.0]\n",
+    );
+    assert!(
+        e.contains("shape.toml:3:") && e.contains("three numbers"),
+        "{e}"
+    );
+}
+
+#[test]
+fn schema_prints_a_2020_12_schema() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = ok(&["schema"], tmp.path());
+    let schema: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        schema["$schema"],
+        "https://json-schema.org/draft/2020-12/schema"
+    );
+    assert_eq!(
+        schema["properties"]["params"]["additionalProperties"],
+        false
+    );
+    assert!(schema["$defs"]["position"]["oneOf"].is_array());
+}

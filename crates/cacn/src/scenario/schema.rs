@@ -1,0 +1,175 @@
+//! The JSON Schema (draft 2020-12) of scenario files, for editors: VS Code and others check
+//! JSON with it, and TOML through extensions such as Taplo (`#:schema ./scenario.schema.json`
+//! on a file's first line, or an association in the editor's settings).
+//!
+//! The schema is the structure and the per-value ranges that a schema can say: unknown keys
+//! are refused at every level, every number's type and bounds are given, a position is
+//! `[x, y, z]` or `{ lat_deg, lon_deg, alt_m }`. Rules that join several values (unique ids,
+//! separated starts, flyable routes, an origin for geographic positions) are beyond a schema:
+//! `cacn validate` checks them.
+
+use serde_json::{Value, json};
+
+/// The JSON Schema of a scenario file.
+///
+/// # Examples
+/// ```
+/// let schema = cacn::scenario::json_schema();
+/// assert_eq!(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
+/// assert_eq!(schema["additionalProperties"], false);
+/// ```
+pub fn json_schema() -> Value {
+    let number = |description: &str| json!({"type": "number", "description": description});
+    let positive = |description: &str| json!({"type": "number", "exclusiveMinimum": 0, "description": description});
+    let non_negative =
+        |description: &str| json!({"type": "number", "minimum": 0, "description": description});
+    let angle = |description: &str| {
+        json!({
+            "type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": std::f64::consts::FRAC_PI_2,
+            "description": description,
+        })
+    };
+    let weight =
+        |description: &str| json!({"type": "number", "minimum": 0, "description": description});
+    json!({
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "https://example.invalid/cacn/scenario.schema.json",
+        "title": "cacn scenario",
+        "description": "A multi-UAV scenario for cacn: parameters and straight routes from start \
+                        to goal. Positions are metres in a local east-north-up frame, or \
+                        WGS-84 positions with an [origin].",
+        "type": "object",
+        "additionalProperties": false,
+        "properties": {
+            "name": {"type": "string", "description": "A human-readable name."},
+            "origin": {
+                "$ref": "#/$defs/geo",
+                "description": "The geographic point at the origin of the local frame; needed \
+                                by geographic positions.",
+            },
+            "params": {
+                "type": "object",
+                "additionalProperties": false,
+                "description": "Simulation and algorithm parameters; every key optional.",
+                "properties": {
+                    "step_s": positive("Simulation step (s). Default 1."),
+                    "separation_m": non_negative("Separation S (m), 3D. Default 35."),
+                    "speed_mps": positive("Default cruise speed (m/s). Default 10."),
+                    "t_ta_s": positive("Traffic-alert time threshold T_TA (s). Default 50."),
+                    "dmod_m": non_negative("DMOD of the modified tau (m). Default 35."),
+                    "zthr_m": non_negative("Vertical threshold ZTHR (m). Default 35."),
+                    "pitch_max_rad": angle("Pitch bound (rad), in (0, pi/2). Default 0.785."),
+                    "pitch_rate_max_rad_s": angle("Pitch-rate limit (rad/s), in (0, pi/2). Default 0.785."),
+                    "min_altitude_m": number("The floor no manoeuvre goes below (m). Default 0."),
+                    "max_altitude_m": number("The ceiling no manoeuvre goes above (m). Default 10000."),
+                    "max_time_s": positive("Time limit of a run (s). Default 3600."),
+                    "seed": {
+                        "type": "integer", "minimum": 0, "maximum": 18_446_744_073_709_551_615_u64,
+                        "description": "Seed of everything random in a run. Default 1.",
+                    },
+                    "t_net_s": {
+                        "type": ["number", "null"], "exclusiveMinimum": 0,
+                        "description": "Look-ahead of the threat network (s); absent means t_ta_s.",
+                    },
+                    "margin": {
+                        "type": "number", "minimum": 1,
+                        "description": "Vertical margin of the manoeuvre target (>= 1). Default 1.1.",
+                    },
+                    "sense_weights": {
+                        "type": "object",
+                        "additionalProperties": false,
+                        "description": "Weights of the sense-selection objective (not all zero).",
+                        "properties": {
+                            "intruders": weight("w1: intruders in the chosen direction. Default 1/3."),
+                            "robustness": weight("w2: remaining threat per active node. Default 1/3."),
+                            "components": weight("w3: components per active node. Default 1/3."),
+                        },
+                    },
+                    "rtf_radius_m": {
+                        "type": ["number", "null"], "exclusiveMinimum": 0,
+                        "description": "Radius of the residual-threat area (m); absent means speed * T_TA.",
+                    },
+                    "edge_rule": {
+                        "enum": ["lookahead", "literal-eq9"],
+                        "description": "Which pairs become edges of the threat network. Default lookahead.",
+                    },
+                },
+            },
+            "uav": {
+                "type": "array",
+                "minItems": 1,
+                "description": "The UAVs ([[uav]] tables in TOML).",
+                "items": {"$ref": "#/$defs/uav"},
+            },
+        },
+        "$defs": {
+            "geo": {
+                "type": "object",
+                "additionalProperties": false,
+                "required": ["lat_deg", "lon_deg", "alt_m"],
+                "properties": {
+                    "lat_deg": {"type": "number", "minimum": -90, "maximum": 90, "description": "Latitude (degrees, north positive)."},
+                    "lon_deg": {"type": "number", "description": "Longitude (degrees, east positive)."},
+                    "alt_m": {"type": "number", "description": "Height above the WGS-84 ellipsoid (m)."},
+                },
+            },
+            "position": {
+                "oneOf": [
+                    {
+                        "type": "array",
+                        "items": {"type": "number"},
+                        "minItems": 3,
+                        "maxItems": 3,
+                        "description": "[x, y, z]: metres east, north and up of the origin.",
+                    },
+                    {"$ref": "#/$defs/geo"},
+                ],
+            },
+            "uav": {
+                "type": "object",
+                "additionalProperties": false,
+                "required": ["id", "start", "goal"],
+                "properties": {
+                    "id": {"type": "string", "minLength": 1, "description": "Unique, non-empty name."},
+                    "start": {"$ref": "#/$defs/position", "description": "Start position."},
+                    "goal": {"$ref": "#/$defs/position", "description": "Goal position."},
+                    "speed_mps": positive("Cruise speed (m/s); overrides params.speed_mps."),
+                },
+            },
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+
+    #[test]
+    fn schema_names_every_parameter() {
+        let schema = json_schema();
+        let props = schema["properties"]["params"]["properties"]
+            .as_object()
+            .unwrap();
+        let Value::Object(params) = serde_json::to_value(Params::default()).unwrap() else {
+            panic!("params serialise as an object");
+        };
+        for (key, value) in &params {
+            assert!(props.contains_key(key), "the schema lacks params.{key}");
+            if let Value::Object(inner) = value {
+                let inner_props = props[key]["properties"].as_object().unwrap();
+                for k in inner.keys() {
+                    assert!(
+                        inner_props.contains_key(k),
+                        "the schema lacks params.{key}.{k}"
+                    );
+                }
+            }
+        }
+        // Options absent from the defaults' JSON (None) are in the schema too.
+        for key in ["t_net_s", "rtf_radius_m"] {
+            assert!(props.contains_key(key));
+        }
+        assert_eq!(props.len(), params.len().max(props.len()));
+    }
+}
