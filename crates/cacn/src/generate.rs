@@ -108,6 +108,11 @@ pub fn random_circle(o: &RandomCircle) -> Scenario {
             lo
         };
         let goal = Vec3::new(o.radius_m * b.cos(), o.radius_m * b.sin(), z1);
+        // Goals as far apart as starts: two UAVs bound for one point would have to swap
+        // levels over it.
+        if uavs.iter().any(|u| (u.goal - goal).length() < min_gap) {
+            continue;
+        }
         uavs.push(spec(format!("UAV{}", uavs.len() + 1), start, goal));
     }
     scenario(format!("random-circle-n{}-s{}", o.n, o.seed), uavs)

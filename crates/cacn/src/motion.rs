@@ -61,8 +61,14 @@ pub struct Uav {
     pub speed: Real,
     /// Heading θ (rad), counter-clockwise from +x (east).
     pub heading: Real,
-    /// Pitch φ (rad), positive up.
+    /// Pitch φ (rad), positive up: the pitch planned for the coming step.
     pub pitch: Real,
+    /// The pitch flown during the last step: the pitch-rate limit of eq. 19 is measured from
+    /// it, however often the coming step is re-planned.
+    pub pitch_flown: Real,
+    /// A track (rad) flown instead of the heading to the goal while avoiding; only the
+    /// horizontal baselines (`mvp3d`) set it, the paper's method changes flight level only.
+    pub track_override: Option<Real>,
     /// Route start (m).
     pub start: Vec3,
     /// Route goal (m).
@@ -92,6 +98,8 @@ impl Uav {
             speed,
             heading,
             pitch,
+            pitch_flown: pitch,
+            track_override: None,
             start,
             goal,
             mode: Mode::Cruise,
@@ -159,7 +167,12 @@ impl Uav {
         }
         let to_goal = self.goal - self.pos;
         let dist_h = horizontal(to_goal).length();
-        if dist_h > 1e-9 {
+        if self.mode != Mode::Avoid {
+            self.track_override = None;
+        }
+        if let Some(track) = self.track_override {
+            self.heading = track;
+        } else if dist_h > 1e-9 {
             self.heading = to_goal.y.atan2(to_goal.x);
         }
         let dt = params.step_s;
@@ -187,7 +200,7 @@ impl Uav {
         let max = params.pitch_max_rad;
         let mut pitch = (vz / self.speed).clamp(-1.0, 1.0).asin().clamp(-max, max);
         let dp = params.pitch_step_max();
-        pitch = pitch.clamp(self.pitch - dp, self.pitch + dp);
+        pitch = pitch.clamp(self.pitch_flown - dp, self.pitch_flown + dp);
         // Floor and ceiling take precedence over the rate limit: never leave the band.
         let dt = params.step_s;
         let z_next = self.pos.z + self.speed * pitch.sin() * dt;
@@ -234,11 +247,23 @@ impl Uav {
             return;
         }
         let dt = params.step_s;
-        let remaining = (self.goal - self.pos).length();
-        if remaining <= self.speed * dt {
-            self.path_length += remaining;
-            self.pos = self.goal;
-            self.arrived_at = Some(t + remaining / self.speed);
+        self.pitch_flown = self.pitch;
+        let to_goal = self.goal - self.pos;
+        let remaining = to_goal.length();
+        // Within a step of the goal, or within a step of it horizontally and three separations
+        // vertically (the goal region), the UAV has arrived: a UAV held off its level by traffic
+        // near its goal would otherwise circle over it.
+        let over_goal = horizontal(to_goal).length() <= self.speed * dt && to_goal.z.abs() <= 3.0 * params.separation_m;
+        if remaining <= self.speed * dt || over_goal {
+            // Over the goal but off its altitude, the UAV ends over it: no vertical jump.
+            let last = if remaining <= self.speed * dt {
+                to_goal
+            } else {
+                crate::math::Vec3::new(to_goal.x, to_goal.y, 0.0)
+            };
+            self.path_length += last.length();
+            self.pos += last;
+            self.arrived_at = Some(t + last.length() / self.speed);
             self.mode = Mode::Arrived;
             self.command = None;
             return;

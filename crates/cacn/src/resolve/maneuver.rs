@@ -245,8 +245,8 @@ pub fn commanded_velocity(uav: &Uav, cmd: &VerticalCommand, params: &Params) -> 
 }
 
 /// Whether UAV `k`, now avoiding, may start back to its route (spec §6): it has no alert, its
-/// intruder is diverging and at least S away, and flying the return raises no alert with
-/// anyone.
+/// intruder is past its closest approach (or will pass at least m·S away horizontally) and at
+/// least S away, and flying the return raises no alert with anyone.
 pub fn may_return(traffic: &Traffic, network: &ThreatNetwork, uavs: &[Uav], k: usize, params: &Params) -> bool {
     let uav = &uavs[k];
     let Some(cmd) = uav.command else {
@@ -260,8 +260,11 @@ pub fn may_return(traffic: &Traffic, network: &ThreatNetwork, uavs: &[Uav], k: u
     {
         let r = traffic.pos[j] - traffic.pos[k];
         let v = traffic.vel[j] - traffic.vel[k];
-        let diverging = horizontal(r).dot(horizontal(v)) >= 0.0;
-        if !diverging || r.length() < params.separation_m {
+        // Past the closest approach, or passing wide: UAVs on near-parallel routes close so
+        // slowly that "diverging" alone would hold both to their goals.
+        let cpa = crate::detect::horizontal_cpa(horizontal(r), horizontal(v));
+        let clear = !cpa.closing || cpa.d_cpa >= params.margin * params.separation_m;
+        if !clear || r.length() < params.separation_m {
             return false;
         }
     }

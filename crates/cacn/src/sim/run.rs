@@ -102,16 +102,16 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
             ..
         } = ctx;
         // UAVs clear of their threats start back to their routes (spec §6).
-        let mut returning = Vec::new();
+        // One at a time, each tested against the returns already decided: two UAVs of a pair
+        // returning together would meet again.
         for k in 0..n {
-            if !commanded[k] && uavs[k].mode == Mode::Avoid && may_return(&traffic, &network, &uavs, k, params) {
-                returning.push(k);
+            if commanded[k] || uavs[k].mode != Mode::Avoid || !may_return(&traffic, &network, &uavs, k, params) {
+                continue;
             }
-        }
-        for &k in &returning {
             uavs[k].mode = Mode::Return;
             uavs[k].plan_step(params);
             traffic.refresh(k, &uavs[k]);
+            network.update_node(&traffic, k, params);
             events.push(Event {
                 t,
                 kind: EventKind::Return { uav: k },

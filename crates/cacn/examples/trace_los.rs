@@ -1,3 +1,5 @@
+//! Prints every loss of separation of a generated scenario with the moves that led to it:
+//! `cargo run --release -p cacn --example trace_los -- circle 12` or `-- rc 36 SEED [METHOD]`.
 use cacn::generate::{RandomCircle, circle, random_circle};
 use cacn::resolve::resolver_by_name;
 use cacn::sim::{EventKind, run};
