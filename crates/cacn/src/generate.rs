@@ -108,9 +108,12 @@ pub fn random_circle(o: &RandomCircle) -> Scenario {
             lo
         };
         let goal = Vec3::new(o.radius_m * b.cos(), o.radius_m * b.sin(), z1);
-        // Goals as far apart as starts: two UAVs bound for one point would have to swap
-        // levels over it.
-        if uavs.iter().any(|u| (u.goal - goal).length() < min_gap) {
+        // Goals as far apart horizontally as starts are in 3D: two UAVs bound for one spot at
+        // different altitudes would have to swap levels over it.
+        if uavs
+            .iter()
+            .any(|u| crate::math::horizontal(u.goal - goal).length() < min_gap)
+        {
             continue;
         }
         uavs.push(spec(format!("UAV{}", uavs.len() + 1), start, goal));
