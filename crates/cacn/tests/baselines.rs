@@ -292,8 +292,6 @@ fn a_uav_at_the_ceiling_never_climbs_above_it() {
 }
 
 #[test]
-#[ignore = "the simulator re-plans a UAV within a step (command, return) from the pitch already \
-            planned for that step, so the pitch may change by up to twice the limit; see the report"]
 fn a_realistic_pitch_rate_limit_is_respected() {
     for m in BASELINES {
         for mut s in [
@@ -307,28 +305,6 @@ fn a_realistic_pitch_rate_limit_is_respected() {
             let (dp, t) = max_pitch_step(&s, &r);
             assert!(
                 dp <= s.params.pitch_step_max() + 1e-12,
-                "{} {m}: pitch step {dp} at t={t}",
-                s.display_name()
-            );
-        }
-    }
-}
-
-#[test]
-fn a_realistic_pitch_rate_limit_holds_within_the_re_planning_slack() {
-    // Until the simulator plans each step once, a step may take the limit twice.
-    for m in BASELINES {
-        for mut s in [
-            head_on(2000.0, 0.0, 100.0),
-            crossing(1000.0, 1.0, 100.0),
-            circle(8, 1000.0, 100.0),
-        ] {
-            s.params.pitch_rate_max_rad_s = 0.1;
-            let r = fly(&s, m);
-            assert_limits(&s, &r, m);
-            let (dp, t) = max_pitch_step(&s, &r);
-            assert!(
-                dp <= 2.0 * s.params.pitch_step_max() + 1e-12,
                 "{} {m}: pitch step {dp} at t={t}",
                 s.display_name()
             );

@@ -123,8 +123,10 @@ impl Mvp3dResolver {
     }
 }
 
-/// Puts UAV `k` on track `h` for this step and updates the traffic and the network.
+/// Puts UAV `k` on track `h` while it avoids (`Uav::track_override`, which its guidance keeps
+/// until it leaves the avoid mode) and updates the traffic and the network.
 fn fly_track(ctx: &mut StepContext<'_>, k: usize, h: Real) {
+    ctx.uavs[k].track_override = Some(h);
     ctx.uavs[k].heading = h;
     ctx.traffic.refresh(k, &ctx.uavs[k]);
     ctx.network.update_node(ctx.traffic, k, ctx.params);
