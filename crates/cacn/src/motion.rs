@@ -177,7 +177,7 @@ impl Uav {
         }
         let dt = params.step_s;
         let desired_vz = match (self.mode, self.command) {
-            (Mode::Avoid, Some(cmd)) => approach_rate(cmd.target_z - self.pos.z, cmd.rate_mps, dt),
+            (Mode::Avoid, Some(cmd)) => approach_rate(cmd.target_z - self.pos.z, cmd.rate_mps, dt, self.braking(params)),
             (Mode::Return, Some(cmd)) => {
                 let err = self.route_altitude_at(self.pos) - self.pos.z;
                 if err.abs() < 1e-6 {
@@ -185,7 +185,7 @@ impl Uav {
                     self.command = None;
                     self.nominal_vz(to_goal, dist_h)
                 } else {
-                    self.route_slope_vz() + approach_rate(err, self.return_rate(cmd, err, dist_h), dt)
+                    self.route_slope_vz() + approach_rate(err, self.return_rate(cmd, err, dist_h), dt, self.braking(params))
                 }
             }
             _ => self.nominal_vz(to_goal, dist_h),
@@ -222,6 +222,11 @@ impl Uav {
         let v_h = (self.speed * self.pitch.cos()).max(1e-9);
         let to_goal = (dist_h / v_h).max(1e-9);
         cmd.rate_mps.max(0.1 * self.speed).max(2.0 * err.abs() / to_goal)
+    }
+
+    /// The vertical deceleration the pitch-rate limit allows (m/s²), v·Δφ_max.
+    fn braking(&self, params: &Params) -> Real {
+        self.speed * params.pitch_rate_max_rad_s
     }
 
     /// Nominal guidance: straight at the goal in 3D.
@@ -282,10 +287,12 @@ pub fn velocity_of(speed: Real, heading: Real, pitch: Real) -> Vec3 {
     Vec3::new(speed * cp * ch, speed * cp * sh, speed * sp)
 }
 
-/// The vertical speed that closes an altitude error `err` at most at `rate` and lands on the
-/// target exactly instead of overshooting it within the step.
-fn approach_rate(err: Real, rate: Real, dt: Real) -> Real {
-    err.signum() * (err.abs() / dt).min(rate)
+/// The vertical speed that closes an altitude error `err` at most at `rate`, slow enough to
+/// level off in time under the pitch-rate limit (`braking`, the vertical deceleration it
+/// allows, m/s²: stopping from ż takes ż²/(2·braking)), and landing on the target exactly
+/// instead of overshooting it within the step.
+fn approach_rate(err: Real, rate: Real, dt: Real, braking: Real) -> Real {
+    err.signum() * (err.abs() / dt).min(rate).min((2.0 * braking * err.abs()).sqrt())
 }
 
 #[cfg(test)]

@@ -116,3 +116,28 @@ fn runs_are_deterministic_and_seeds_matter_for_random() {
     let c = fly(&s2, "random");
     assert_ne!(a.events, c.events);
 }
+
+#[test]
+fn pitch_bound_rate_limit_and_floor_hold_for_the_cn_methods() {
+    for mut s in [head_on(2000.0, 0.0, 60.0), crossing(1000.0, 1.0, 60.0), circle(8, 1000.0, 60.0)] {
+        s.params.pitch_rate_max_rad_s = 0.1;
+        s.params.min_altitude_m = 40.0;
+        for m in ["contraction", "degree", "random"] {
+            let r = fly(&s, m);
+            let n = s.uavs.len();
+            for row in &r.rows {
+                assert!(row.pitch.abs() <= s.params.pitch_max_rad + 1e-12, "{m}: pitch {}", row.pitch);
+                assert!(row.pos.z >= s.params.min_altitude_m - 1e-9, "{m}: z {}", row.pos.z);
+            }
+            // Rows are ordered by time then UAV: compare each UAV's pitch step to step.
+            for w in r.rows.chunks(n).collect::<Vec<_>>().windows(2) {
+                for (a, b) in w[0].iter().zip(w[1]) {
+                    if a.mode != cacn::motion::Mode::Arrived && b.mode != cacn::motion::Mode::Arrived {
+                        let dp = (b.pitch - a.pitch).abs();
+                        assert!(dp <= s.params.pitch_step_max() + 1e-12, "{m}: pitch step {dp} at t={}", b.t);
+                    }
+                }
+            }
+        }
+    }
+}
