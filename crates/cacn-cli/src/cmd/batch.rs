@@ -79,7 +79,8 @@ pub struct RunArgs {
     /// Scenario family.
     #[arg(long, value_enum, default_value = "circle")]
     pub family: FamilyArg,
-    /// Circle: radius of the start circle (m) [default: 1000]; enlarged for counts above 59.
+    /// Circle: radius of the start circle (m) [default: 1000]; enlarged for a count that needs
+    /// more (60 and up at 1000 m).
     #[arg(long)]
     pub radius_m: Option<f64>,
     /// Circle: largest goal perturbation from the opposite point (rad) [default: 0.35].
@@ -92,7 +93,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub route_m: Option<f64>,
     /// Altitude band LOW,HIGH of the starts (m) [default: the generator's].
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_delimiter = ',', num_args = 2, value_names = ["LOW", "HIGH"])]
     pub altitude_m: Option<Vec<f64>>,
     /// Output folder (default: cacn-out/batch); created.
     #[arg(long)]
@@ -241,7 +242,11 @@ fn report(
                 .find(|a| a.key() == (size, m.as_str()))
                 .map(|a: &Aggregate| {
                     let extra = a.metric("extra_time_s").and_then(|x| x.mean);
-                    extra.map_or("-".to_string(), |e| format!("{e:.1} s, {} LoS", a.los_sum))
+                    extra.map_or("-".to_string(), |e| {
+                        // Rounding noise of `none` would print as -0.0.
+                        let e = if e.abs() < 0.05 { 0.0 } else { e };
+                        format!("{e:.1} s, {} LoS", a.los_sum)
+                    })
                 })
                 .unwrap_or_else(|| "-".into());
             print!("  {cell:>22}");
