@@ -4,7 +4,10 @@ use std::path::Path;
 use std::process::Command;
 
 fn cacn(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_cacn")).args(args).output().expect("cacn runs")
+    Command::new(env!("CARGO_BIN_EXE_cacn"))
+        .args(args)
+        .output()
+        .expect("cacn runs")
 }
 
 fn summary(dir: &Path) -> serde_json::Value {
@@ -22,7 +25,11 @@ fn events(dir: &Path) -> Vec<serde_json::Value> {
 
 fn demo(method: &str, dir: &Path) {
     let out = cacn(&["demo", "--method", method, "--out", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
@@ -43,7 +50,13 @@ fn demo_resolves_with_both_cn_methods() {
         let first_key = ev.iter().find(|e| e["kind"] == "key_node").unwrap();
         assert_eq!(first_key["uav"], key, "{method}");
         assert_eq!(first_key["method"], method);
-        for f in ["trajectories.csv", "trajectories_xy.svg", "altitude.svg", "separation.svg", "network.svg"] {
+        for f in [
+            "trajectories.csv",
+            "trajectories_xy.svg",
+            "altitude.svg",
+            "separation.svg",
+            "network.svg",
+        ] {
             assert!(dir.join(f).exists(), "{f}");
         }
         let csv = std::fs::read_to_string(dir.join("trajectories.csv")).unwrap();
@@ -67,13 +80,30 @@ fn same_scenario_and_seed_give_identical_files_and_seeds_matter_for_random() {
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/case-study.toml");
     let run = |name: &str, seed: &str| {
         let dir = tmp.path().join(name);
-        let out = cacn(&["run", scenario.to_str().unwrap(), "--method", "random", "--seed", seed, "--out", dir.to_str().unwrap()]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = cacn(&[
+            "run",
+            scenario.to_str().unwrap(),
+            "--method",
+            "random",
+            "--seed",
+            seed,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         dir
     };
     let (a, b) = (run("a", "3"), run("b", "3"));
     for f in ["trajectories.csv", "events.jsonl"] {
-        assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f}");
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
     }
     let keys = |d: &Path| {
         events(d)

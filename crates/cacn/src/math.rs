@@ -3,10 +3,10 @@
 
 /// The scalar type of every physical quantity (SI units).
 pub type Real = f64;
-/// A 3D vector in the local east-north-up frame (x east, y north, z up), metres or m/s.
-pub use glam::DVec3 as Vec3;
 /// A horizontal (x, y) vector.
 pub use glam::DVec2 as Vec2;
+/// A 3D vector in the local east-north-up frame (x east, y north, z up), metres or m/s.
+pub use glam::DVec3 as Vec3;
 
 /// The horizontal part of a 3D vector.
 #[inline]

@@ -89,10 +89,9 @@ impl Uav {
     pub fn new(start: Vec3, goal: Vec3, speed: Real, params: &Params) -> Self {
         let d = goal - start;
         let heading = d.y.atan2(d.x);
-        let pitch = d
-            .z
-            .atan2(horizontal(d).length())
-            .clamp(-params.pitch_max_rad, params.pitch_max_rad);
+        let pitch =
+            d.z.atan2(horizontal(d).length())
+                .clamp(-params.pitch_max_rad, params.pitch_max_rad);
         Self {
             pos: start,
             speed,
@@ -177,7 +176,12 @@ impl Uav {
         }
         let dt = params.step_s;
         let desired_vz = match (self.mode, self.command) {
-            (Mode::Avoid, Some(cmd)) => approach_rate(cmd.target_z - self.pos.z, cmd.rate_mps, dt, self.braking(params)),
+            (Mode::Avoid, Some(cmd)) => approach_rate(
+                cmd.target_z - self.pos.z,
+                cmd.rate_mps,
+                dt,
+                self.braking(params),
+            ),
             (Mode::Return, Some(cmd)) => {
                 let err = self.route_altitude_at(self.pos) - self.pos.z;
                 if err.abs() < 1e-6 {
@@ -185,7 +189,13 @@ impl Uav {
                     self.command = None;
                     self.nominal_vz(to_goal, dist_h)
                 } else {
-                    self.route_slope_vz() + approach_rate(err, self.return_rate(cmd, err, dist_h), dt, self.braking(params))
+                    self.route_slope_vz()
+                        + approach_rate(
+                            err,
+                            self.return_rate(cmd, err, dist_h),
+                            dt,
+                            self.braking(params),
+                        )
                 }
             }
             _ => self.nominal_vz(to_goal, dist_h),
@@ -206,10 +216,16 @@ impl Uav {
         let z_next = self.pos.z + self.speed * pitch.sin() * dt;
         if z_next < params.min_altitude_m {
             let vz_max_down = (params.min_altitude_m - self.pos.z) / dt;
-            pitch = (vz_max_down / self.speed).clamp(-1.0, 1.0).asin().clamp(-max, max);
+            pitch = (vz_max_down / self.speed)
+                .clamp(-1.0, 1.0)
+                .asin()
+                .clamp(-max, max);
         } else if z_next > params.max_altitude_m {
             let vz_max_up = (params.max_altitude_m - self.pos.z) / dt;
-            pitch = (vz_max_up / self.speed).clamp(-1.0, 1.0).asin().clamp(-max, max);
+            pitch = (vz_max_up / self.speed)
+                .clamp(-1.0, 1.0)
+                .asin()
+                .clamp(-max, max);
         }
         pitch
     }
@@ -221,7 +237,9 @@ impl Uav {
     fn return_rate(&self, cmd: VerticalCommand, err: Real, dist_h: Real) -> Real {
         let v_h = (self.speed * self.pitch.cos()).max(1e-9);
         let to_goal = (dist_h / v_h).max(1e-9);
-        cmd.rate_mps.max(0.1 * self.speed).max(2.0 * err.abs() / to_goal)
+        cmd.rate_mps
+            .max(0.1 * self.speed)
+            .max(2.0 * err.abs() / to_goal)
     }
 
     /// The vertical deceleration the pitch-rate limit allows (m/s²), v·Δφ_max.
@@ -258,7 +276,8 @@ impl Uav {
         // Within a step of the goal, or within a step of it horizontally and three separations
         // vertically (the goal region), the UAV has arrived: a UAV held off its level by traffic
         // near its goal would otherwise circle over it.
-        let over_goal = horizontal(to_goal).length() <= self.speed * dt && to_goal.z.abs() <= 3.0 * params.separation_m;
+        let over_goal = horizontal(to_goal).length() <= self.speed * dt
+            && to_goal.z.abs() <= 3.0 * params.separation_m;
         if remaining <= self.speed * dt || over_goal {
             // Over the goal but off its altitude, the UAV ends over it: no vertical jump.
             let last = if remaining <= self.speed * dt {
@@ -275,7 +294,10 @@ impl Uav {
         }
         let step = self.velocity() * dt;
         self.pos += step;
-        self.pos.z = self.pos.z.clamp(params.min_altitude_m, params.max_altitude_m);
+        self.pos.z = self
+            .pos
+            .z
+            .clamp(params.min_altitude_m, params.max_altitude_m);
         self.path_length += step.length();
     }
 }
@@ -292,7 +314,10 @@ pub fn velocity_of(speed: Real, heading: Real, pitch: Real) -> Vec3 {
 /// allows, m/s²: stopping from ż takes ż²/(2·braking)), and landing on the target exactly
 /// instead of overshooting it within the step.
 fn approach_rate(err: Real, rate: Real, dt: Real, braking: Real) -> Real {
-    err.signum() * (err.abs() / dt).min(rate).min((2.0 * braking * err.abs()).sqrt())
+    err.signum()
+        * (err.abs() / dt)
+            .min(rate)
+            .min((2.0 * braking * err.abs()).sqrt())
 }
 
 #[cfg(test)]
@@ -306,7 +331,12 @@ mod tests {
     #[test]
     fn level_route_keeps_altitude_and_arrives_on_time() {
         let p = params();
-        let mut u = Uav::new(Vec3::new(0.0, 0.0, 100.0), Vec3::new(1000.0, 0.0, 100.0), 10.0, &p);
+        let mut u = Uav::new(
+            Vec3::new(0.0, 0.0, 100.0),
+            Vec3::new(1000.0, 0.0, 100.0),
+            10.0,
+            &p,
+        );
         let mut t = 0.0;
         while u.is_active() {
             u.plan_step(&p);
@@ -324,7 +354,12 @@ mod tests {
             pitch_rate_max_rad_s: 0.1,
             ..params()
         };
-        let mut u = Uav::new(Vec3::new(0.0, 0.0, 100.0), Vec3::new(5000.0, 0.0, 100.0), 10.0, &p);
+        let mut u = Uav::new(
+            Vec3::new(0.0, 0.0, 100.0),
+            Vec3::new(5000.0, 0.0, 100.0),
+            10.0,
+            &p,
+        );
         u.mode = Mode::Avoid;
         u.command = Some(VerticalCommand {
             sense: Sense::Climb,
@@ -349,7 +384,12 @@ mod tests {
             min_altitude_m: 90.0,
             ..params()
         };
-        let mut u = Uav::new(Vec3::new(0.0, 0.0, 100.0), Vec3::new(5000.0, 0.0, 100.0), 10.0, &p);
+        let mut u = Uav::new(
+            Vec3::new(0.0, 0.0, 100.0),
+            Vec3::new(5000.0, 0.0, 100.0),
+            10.0,
+            &p,
+        );
         u.mode = Mode::Avoid;
         u.command = Some(VerticalCommand {
             sense: Sense::Descend,
@@ -369,7 +409,12 @@ mod tests {
     #[test]
     fn return_regains_the_route_altitude_then_cruises() {
         let p = params();
-        let mut u = Uav::new(Vec3::new(0.0, 0.0, 100.0), Vec3::new(5000.0, 0.0, 100.0), 10.0, &p);
+        let mut u = Uav::new(
+            Vec3::new(0.0, 0.0, 100.0),
+            Vec3::new(5000.0, 0.0, 100.0),
+            10.0,
+            &p,
+        );
         u.pos.z = 60.0;
         u.mode = Mode::Return;
         u.command = Some(VerticalCommand {

@@ -12,7 +12,8 @@ use crate::sim::{Event, EventKind, RunResult};
 
 /// The header of `trajectories.csv`: the contract's first ten columns, then the paper's node
 /// attributes.
-pub const TRAJECTORY_HEADER: &str = "t,id,x,y,z,vx,vy,vz,pitch,mode,heading,sense,strength,approaching_time_s,time_cost_s,key_node";
+pub const TRAJECTORY_HEADER: &str =
+    "t,id,x,y,z,vx,vy,vz,pitch,mode,heading,sense,strength,approaching_time_s,time_cost_s,key_node";
 
 /// Writes the three data files of `run` into `dir` (created if needed); returns their paths.
 pub fn write_run_files(run: &RunResult, dir: &Path) -> io::Result<Vec<PathBuf>> {
@@ -48,7 +49,8 @@ pub fn write_trajectories(run: &RunResult, w: &mut impl Write) -> io::Result<()>
             r.heading,
             r.sense.map_or("", |s| s.as_str()),
             r.strength,
-            r.approaching_time_s.map_or(String::new(), |a| format!("{a:.3}")),
+            r.approaching_time_s
+                .map_or(String::new(), |a| format!("{a:.3}")),
             r.time_cost_s,
             u8::from(r.key_node),
         )?;
@@ -80,7 +82,9 @@ pub fn event_json(run: &RunResult, e: &Event) -> Value {
             uav,
             sense,
             target_z,
-        } => json!({"t": t, "kind": "maneuver", "uav": id(*uav), "sense": sense.as_str(), "target_z": round(*target_z, 3)}),
+        } => {
+            json!({"t": t, "kind": "maneuver", "uav": id(*uav), "sense": sense.as_str(), "target_z": round(*target_z, 3)})
+        }
         EventKind::Return { uav } => json!({"t": t, "kind": "return", "uav": id(*uav)}),
         EventKind::Los {
             pair,

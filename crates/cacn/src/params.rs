@@ -111,8 +111,7 @@ impl Params {
 
     /// The residual-threat radius ρ (m).
     pub fn rtf_radius(&self) -> Real {
-        self.rtf_radius_m
-            .unwrap_or(self.speed_mps * self.t_ta_s)
+        self.rtf_radius_m.unwrap_or(self.speed_mps * self.t_ta_s)
     }
 
     /// The largest pitch change allowed in one step (rad).

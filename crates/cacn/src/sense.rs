@@ -117,7 +117,13 @@ fn predicted_network(
 }
 
 /// Z, R and C of eq. 15-17 on a predicted network.
-fn terms(g: &Graph, traffic: &Traffic, k: usize, space: &[usize], sense: Sense) -> (Real, Real, Real) {
+fn terms(
+    g: &Graph,
+    traffic: &Traffic,
+    k: usize,
+    space: &[usize],
+    sense: Sense,
+) -> (Real, Real, Real) {
     let others: Vec<usize> = space.iter().copied().filter(|&i| i != k).collect();
     // Eq. 15 as printed sums sgn over all UAVs and does not depend on the sense; its intent is
     // the number of intruders in the chosen direction.
@@ -167,7 +173,8 @@ pub fn select_sense(
 ) -> SenseDecision {
     let intruder = most_urgent_intruder(traffic, network, k, params);
     let eval = |sense: Sense| {
-        let planned = vertical_command(traffic, uavs, k, intruder.map(|(j, _)| j), sense, t, params);
+        let planned =
+            vertical_command(traffic, uavs, k, intruder.map(|(j, _)| j), sense, t, params);
         let command = planned.map(|p| p.command);
         let (z, r, c) = match &command {
             Some(cmd) => terms(
@@ -200,8 +207,16 @@ pub fn select_sense(
         climb.objective = w.intruders * zc + w.robustness * rc + w.components * cc;
         descend.objective = w.intruders * zd + w.robustness * rd + w.components * cd;
     } else {
-        climb.objective = if climb.command.is_some() { 0.0 } else { Real::INFINITY };
-        descend.objective = if descend.command.is_some() { 0.0 } else { Real::INFINITY };
+        climb.objective = if climb.command.is_some() {
+            0.0
+        } else {
+            Real::INFINITY
+        };
+        descend.objective = if descend.command.is_some() {
+            0.0
+        } else {
+            Real::INFINITY
+        };
     }
     let non_crossing = match intruder {
         Some((j, _)) if traffic.pos[j].z < traffic.pos[k].z => Sense::Climb,
@@ -244,12 +259,24 @@ pub fn select_sense(
 /// Both senses blocked. Between adjacent UAVs above and below, hold the level (climbing or
 /// descending would cross one of them); squeezed against the floor or the ceiling, fly to the
 /// edge of the band with more room.
-fn band_edge_command(uav: &Uav, intruder: Option<usize>, t: Real, params: &Params) -> VerticalCommand {
+fn band_edge_command(
+    uav: &Uav,
+    intruder: Option<usize>,
+    t: Real,
+    params: &Params,
+) -> VerticalCommand {
     let up = params.max_altitude_m - uav.pos.z;
     let down = uav.pos.z - params.min_altitude_m;
     let gap = params.margin * params.separation_m;
     let (sense, target_z) = if up > gap && down > gap {
-        (if uav.pitch > 0.0 { Sense::Climb } else { Sense::Descend }, uav.pos.z)
+        (
+            if uav.pitch > 0.0 {
+                Sense::Climb
+            } else {
+                Sense::Descend
+            },
+            uav.pos.z,
+        )
     } else if up > down {
         (Sense::Climb, params.max_altitude_m)
     } else {
@@ -273,15 +300,39 @@ mod tests {
     /// Key UAV 0 at 100 m meets UAV 1 head-on; UAVs 2..7 are far away in the collision space,
     /// `below` of them lower than UAV 0 and the rest higher, so the network terms tie and the
     /// count of intruders in each direction (eq. 15) decides.
-    fn setup(below: usize, above: usize, z0: f64, params: &Params) -> (Vec<Uav>, Traffic, ThreatNetwork) {
+    fn setup(
+        below: usize,
+        above: usize,
+        z0: f64,
+        params: &Params,
+    ) -> (Vec<Uav>, Traffic, ThreatNetwork) {
         let mut uavs = vec![
-            Uav::new(Vec3::new(0.0, 0.0, z0), Vec3::new(3000.0, 0.0, z0), 10.0, params),
-            Uav::new(Vec3::new(900.0, 0.0, z0), Vec3::new(-2000.0, 0.0, z0), 10.0, params),
+            Uav::new(
+                Vec3::new(0.0, 0.0, z0),
+                Vec3::new(3000.0, 0.0, z0),
+                10.0,
+                params,
+            ),
+            Uav::new(
+                Vec3::new(900.0, 0.0, z0),
+                Vec3::new(-2000.0, 0.0, z0),
+                10.0,
+                params,
+            ),
         ];
         for i in 0..below + above {
-            let z = if i < below { z0 - 20.0 - i as f64 } else { z0 + 20.0 + i as f64 };
+            let z = if i < below {
+                z0 - 20.0 - i as f64
+            } else {
+                z0 + 20.0 + i as f64
+            };
             let x = 50_000.0 + 1000.0 * i as f64;
-            uavs.push(Uav::new(Vec3::new(x, 9000.0, z), Vec3::new(x, 12000.0, z), 10.0, params));
+            uavs.push(Uav::new(
+                Vec3::new(x, 9000.0, z),
+                Vec3::new(x, 12000.0, z),
+                10.0,
+                params,
+            ));
         }
         let traffic = Traffic::from_uavs(&uavs);
         let network = ThreatNetwork::build(&traffic, params);
@@ -308,7 +359,10 @@ mod tests {
         let p = Params::default();
         let (uavs, traffic, network) = setup(3, 2, 100.0, &p);
         let space: Vec<usize> = (0..uavs.len()).collect();
-        assert_eq!(select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p).sense, Sense::Climb);
+        assert_eq!(
+            select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p).sense,
+            Sense::Climb
+        );
     }
 
     #[test]

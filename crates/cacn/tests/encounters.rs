@@ -1,7 +1,9 @@
 //! Canonical encounters, resolved by both CN methods with no loss of separation.
 
 use cacn::Scenario;
-use cacn::generate::{RandomCircle, circle, climb_through, crossing, head_on, overtake, random_circle};
+use cacn::generate::{
+    RandomCircle, circle, climb_through, crossing, head_on, overtake, random_circle,
+};
 use cacn::resolve::resolver_by_name;
 use cacn::sim::{RunResult, run};
 
@@ -12,12 +14,20 @@ fn fly(s: &Scenario, method: &str) -> RunResult {
 
 fn assert_resolved(s: &Scenario) {
     let none = fly(s, "none");
-    assert!(none.summary.conflicts > 0, "{}: no conflict to resolve", s.display_name());
+    assert!(
+        none.summary.conflicts > 0,
+        "{}: no conflict to resolve",
+        s.display_name()
+    );
     for m in ["contraction", "degree"] {
         let r = fly(s, m);
         let sum = &r.summary;
         assert_eq!(sum.los_events, 0, "{} with {m}: {sum:#?}", s.display_name());
-        assert!(sum.min_separation_m.unwrap() >= s.params.separation_m, "{} {m}", s.display_name());
+        assert!(
+            sum.min_separation_m.unwrap() >= s.params.separation_m,
+            "{} {m}",
+            s.display_name()
+        );
         assert_eq!(sum.arrived, s.uavs.len(), "{} with {m}", s.display_name());
         assert!(sum.maneuvers >= 1);
     }
@@ -71,16 +81,28 @@ fn dense_random_crossings_are_resolved() {
                 ..Default::default()
             });
             let none = fly(&s, "none").summary.los_events;
-            assert!(none >= 20, "{}: only {none} losses unresolved", s.display_name());
+            assert!(
+                none >= 20,
+                "{}: only {none} losses unresolved",
+                s.display_name()
+            );
             for m in ["contraction", "degree"] {
                 let r = fly(&s, m);
                 assert_eq!(r.summary.arrived, n, "{} {m}", s.display_name());
-                assert!(r.summary.los_events <= 1, "{} {m}: {}", s.display_name(), r.summary.los_events);
+                assert!(
+                    r.summary.los_events <= 1,
+                    "{} {m}: {}",
+                    s.display_name(),
+                    r.summary.los_events
+                );
                 cn_losses += r.summary.los_events;
             }
         }
     }
-    assert!(cn_losses <= 18 / 5, "{cn_losses} losses over 18 resolved runs");
+    assert!(
+        cn_losses <= 18 / 5,
+        "{cn_losses} losses over 18 resolved runs"
+    );
 }
 
 #[test]
@@ -119,22 +141,40 @@ fn runs_are_deterministic_and_seeds_matter_for_random() {
 
 #[test]
 fn pitch_bound_rate_limit_and_floor_hold_for_the_cn_methods() {
-    for mut s in [head_on(2000.0, 0.0, 60.0), crossing(1000.0, 1.0, 60.0), circle(8, 1000.0, 60.0)] {
+    for mut s in [
+        head_on(2000.0, 0.0, 60.0),
+        crossing(1000.0, 1.0, 60.0),
+        circle(8, 1000.0, 60.0),
+    ] {
         s.params.pitch_rate_max_rad_s = 0.1;
         s.params.min_altitude_m = 40.0;
         for m in ["contraction", "degree", "random"] {
             let r = fly(&s, m);
             let n = s.uavs.len();
             for row in &r.rows {
-                assert!(row.pitch.abs() <= s.params.pitch_max_rad + 1e-12, "{m}: pitch {}", row.pitch);
-                assert!(row.pos.z >= s.params.min_altitude_m - 1e-9, "{m}: z {}", row.pos.z);
+                assert!(
+                    row.pitch.abs() <= s.params.pitch_max_rad + 1e-12,
+                    "{m}: pitch {}",
+                    row.pitch
+                );
+                assert!(
+                    row.pos.z >= s.params.min_altitude_m - 1e-9,
+                    "{m}: z {}",
+                    row.pos.z
+                );
             }
             // Rows are ordered by time then UAV: compare each UAV's pitch step to step.
             for w in r.rows.chunks(n).collect::<Vec<_>>().windows(2) {
                 for (a, b) in w[0].iter().zip(w[1]) {
-                    if a.mode != cacn::motion::Mode::Arrived && b.mode != cacn::motion::Mode::Arrived {
+                    if a.mode != cacn::motion::Mode::Arrived
+                        && b.mode != cacn::motion::Mode::Arrived
+                    {
                         let dp = (b.pitch - a.pitch).abs();
-                        assert!(dp <= s.params.pitch_step_max() + 1e-12, "{m}: pitch step {dp} at t={}", b.t);
+                        assert!(
+                            dp <= s.params.pitch_step_max() + 1e-12,
+                            "{m}: pitch step {dp} at t={}",
+                            b.t
+                        );
                     }
                 }
             }

@@ -45,8 +45,13 @@ pub struct Args {
 
 /// Loads and runs the scenario.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let scenario = cacn::scenario::load(&args.scenario).map_err(|e| CliError::input(e.to_string()))?;
-    let extra = if args.geojson { Extra::GeoJson } else { Extra::None };
+    let scenario =
+        cacn::scenario::load(&args.scenario).map_err(|e| CliError::input(e.to_string()))?;
+    let extra = if args.geojson {
+        Extra::GeoJson
+    } else {
+        Extra::None
+    };
     execute_with(&scenario, &args.method.0, args.seed, args.out, extra)
 }
 
@@ -60,7 +65,12 @@ pub enum Extra {
 }
 
 /// Runs `scenario` with `method`, writes the output folder and prints the summary table.
-pub fn execute(scenario: &Scenario, method: &str, seed: Option<u64>, out: Option<PathBuf>) -> Result<(), CliError> {
+pub fn execute(
+    scenario: &Scenario,
+    method: &str,
+    seed: Option<u64>,
+    out: Option<PathBuf>,
+) -> Result<(), CliError> {
     execute_with(scenario, method, seed, out, Extra::None)
 }
 
@@ -84,7 +94,8 @@ pub fn execute_with(
     written.extend(write_plots(&run, &dir)?);
     if extra == Extra::GeoJson {
         let path = dir.join("trajectories.geojson");
-        cacn::scenario::write_trajectories_geojson(&run, scenario.origin, &path).map_err(|e| io_error(&path, e))?;
+        cacn::scenario::write_trajectories_geojson(&run, scenario.origin, &path)
+            .map_err(|e| io_error(&path, e))?;
         written.push(path);
     }
     let mut out = std::io::stdout().lock();
@@ -97,7 +108,9 @@ pub fn execute_with(
     });
     match printed {
         // A reader that stops early (`cacn demo | head`) is not an error.
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(CliError::other(format!("stdout: {e}"))),
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(CliError::other(format!("stdout: {e}")))
+        }
         _ => Ok(()),
     }
 }
@@ -106,7 +119,13 @@ pub fn execute_with(
 fn default_out_dir(name: &str, method: &str) -> PathBuf {
     let safe: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     Path::new("cacn-out").join(format!("{safe}-{method}"))
 }
@@ -142,11 +161,17 @@ fn print_summary(run: &RunResult, out: &mut impl Write) -> std::io::Result<()> {
         match &e.kind {
             EventKind::Ta { pair } if first_ta.is_none() => {
                 first_ta = Some(*pair);
-                writeln!(out, "  first TA at t={:.0}s: {} with {}", e.t, run.ids[pair.0], run.ids[pair.1])?;
+                writeln!(
+                    out,
+                    "  first TA at t={:.0}s: {} with {}",
+                    e.t, run.ids[pair.0], run.ids[pair.1]
+                )?;
             }
             EventKind::KeyNode { uav, .. } if first_ta.is_some() => {
                 let sense = run.events.iter().find_map(|m| match &m.kind {
-                    EventKind::Maneuver { uav: u, sense, .. } if *u == *uav && m.t == e.t => Some(sense.as_str()),
+                    EventKind::Maneuver { uav: u, sense, .. } if *u == *uav && m.t == e.t => {
+                        Some(sense.as_str())
+                    }
                     _ => None,
                 });
                 writeln!(

@@ -14,7 +14,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::cpa::{HorizontalCpa, horizontal_cpa, interval_within, modified_tau, time_to_coaltitude};
+use super::cpa::{
+    HorizontalCpa, horizontal_cpa, interval_within, modified_tau, time_to_coaltitude,
+};
 use crate::math::{Real, Vec3, horizontal};
 use crate::params::Params;
 
@@ -121,7 +123,12 @@ impl PairGeometry {
 
     /// As [`PairGeometry::new`], with the vertical proximity of the alert following the
     /// commanded levels of `intent` when given.
-    pub fn with_intent(r: Vec3, v: Vec3, intent: Option<&VerticalIntent>, th: &AlertThresholds) -> Self {
+    pub fn with_intent(
+        r: Vec3,
+        v: Vec3,
+        intent: Option<&VerticalIntent>,
+        th: &AlertThresholds,
+    ) -> Self {
         let r_h = horizontal(r);
         let v_h = horizontal(v);
         let cpa = horizontal_cpa(r_h, v_h);
@@ -141,7 +148,11 @@ impl PairGeometry {
                 Some(it) => it.min_abs_separation(r.z, a, b),
                 None => {
                     let (za, zb) = (r.z + v.z * a, r.z + v.z * b);
-                    if za * zb <= 0.0 { 0.0 } else { za.abs().min(zb.abs()) }
+                    if za * zb <= 0.0 {
+                        0.0
+                    } else {
+                        za.abs().min(zb.abs())
+                    }
                 }
             },
             None => match intent {
@@ -200,26 +211,50 @@ mod tests {
 
     #[test]
     fn head_on_outside_t_ta_does_not_alert() {
-        assert!(!traffic_alert(Vec3::new(-1010.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+        assert!(!traffic_alert(
+            Vec3::new(-1010.0, 0.0, 0.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            &TH
+        ));
     }
 
     #[test]
     fn horizontal_miss_beyond_dmod_does_not_alert() {
-        assert!(!traffic_alert(Vec3::new(-500.0, 36.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
-        assert!(traffic_alert(Vec3::new(-500.0, 34.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+        assert!(!traffic_alert(
+            Vec3::new(-500.0, 36.0, 0.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            &TH
+        ));
+        assert!(traffic_alert(
+            Vec3::new(-500.0, 34.0, 0.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            &TH
+        ));
     }
 
     #[test]
     fn vertical_separation_at_cpa_decides() {
         // 40 m apart vertically and level: no alert; 30 m: alert.
-        assert!(!traffic_alert(Vec3::new(-500.0, 0.0, 40.0), Vec3::new(20.0, 0.0, 0.0), &TH));
-        assert!(traffic_alert(Vec3::new(-500.0, 0.0, 30.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+        assert!(!traffic_alert(
+            Vec3::new(-500.0, 0.0, 40.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            &TH
+        ));
+        assert!(traffic_alert(
+            Vec3::new(-500.0, 0.0, 30.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            &TH
+        ));
     }
 
     #[test]
     fn climbing_through_another_level_alerts() {
         // 100 m below, climbing at 4 m/s: co-altitude in 25 s, the CPA also at 25 s.
-        let g = PairGeometry::new(Vec3::new(-500.0, 0.0, 100.0), Vec3::new(20.0, 0.0, -4.0), &TH);
+        let g = PairGeometry::new(
+            Vec3::new(-500.0, 0.0, 100.0),
+            Vec3::new(20.0, 0.0, -4.0),
+            &TH,
+        );
         assert_eq!(g.t_coa, Some(25.0));
         assert!(g.z_at_cpa.abs() < 1e-9);
         assert!(g.ta);
@@ -262,12 +297,20 @@ mod tests {
 
     #[test]
     fn diverging_pair_outside_dmod_does_not_alert() {
-        assert!(!traffic_alert(Vec3::new(100.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+        assert!(!traffic_alert(
+            Vec3::new(100.0, 0.0, 0.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            &TH
+        ));
     }
 
     #[test]
     fn already_inside_separation_alerts_even_when_diverging() {
-        assert!(traffic_alert(Vec3::new(20.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), &TH));
+        assert!(traffic_alert(
+            Vec3::new(20.0, 0.0, 0.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            &TH
+        ));
     }
 
     #[test]

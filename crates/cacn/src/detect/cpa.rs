@@ -149,7 +149,10 @@ mod tests {
         assert_eq!(cpa.t_cpa, 0.0);
         assert_eq!(cpa.d_cpa, 500.0);
         assert!(!cpa.closing);
-        assert_eq!(modified_tau(Vec2::new(300.0, 400.0), Vec2::ZERO, 35.0), None);
+        assert_eq!(
+            modified_tau(Vec2::new(300.0, 400.0), Vec2::ZERO, 35.0),
+            None
+        );
     }
 
     #[test]
@@ -182,20 +185,39 @@ mod tests {
     #[test]
     fn closest_approach_between_samples() {
         // Passing at 10 m, the closest point half-way through the step.
-        let (d, t) = closest_approach_within(Vec3::new(-10.0, 10.0, 0.0), Vec3::new(20.0, 0.0, 0.0), 1.0);
+        let (d, t) =
+            closest_approach_within(Vec3::new(-10.0, 10.0, 0.0), Vec3::new(20.0, 0.0, 0.0), 1.0);
         assert!((d - 10.0).abs() < 1e-12);
         assert!((t - 0.5).abs() < 1e-12);
         // Clamped to the interval: the approach continues after the step.
-        let (d, t) = closest_approach_within(Vec3::new(-100.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), 1.0);
+        let (d, t) =
+            closest_approach_within(Vec3::new(-100.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), 1.0);
         assert!((d - 80.0).abs() < 1e-12);
         assert_eq!(t, 1.0);
     }
 
     #[test]
     fn interval_inside_a_sphere() {
-        let (a, b) = interval_within(Vec3::new(-20.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0), 10.0, 2.0).unwrap();
+        let (a, b) = interval_within(
+            Vec3::new(-20.0, 0.0, 0.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            10.0,
+            2.0,
+        )
+        .unwrap();
         assert!((a - 0.5).abs() < 1e-12 && (b - 1.5).abs() < 1e-12);
-        assert!(interval_within(Vec3::new(-20.0, 11.0, 0.0), Vec3::new(20.0, 0.0, 0.0), 10.0, 2.0).is_none());
-        assert_eq!(interval_within(Vec3::new(1.0, 0.0, 0.0), Vec3::ZERO, 10.0, 2.0), Some((0.0, 2.0)));
+        assert!(
+            interval_within(
+                Vec3::new(-20.0, 11.0, 0.0),
+                Vec3::new(20.0, 0.0, 0.0),
+                10.0,
+                2.0
+            )
+            .is_none()
+        );
+        assert_eq!(
+            interval_within(Vec3::new(1.0, 0.0, 0.0), Vec3::ZERO, 10.0, 2.0),
+            Some((0.0, 2.0))
+        );
     }
 }

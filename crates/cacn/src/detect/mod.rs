@@ -37,7 +37,12 @@ pub fn traffic_alerts(
             continue;
         }
         for j in i + 1..n {
-            if active[j] && traffic_alert(positions[j] - positions[i], velocities[j] - velocities[i], th)
+            if active[j]
+                && traffic_alert(
+                    positions[j] - positions[i],
+                    velocities[j] - velocities[i],
+                    th,
+                )
             {
                 out.push((i, j));
             }

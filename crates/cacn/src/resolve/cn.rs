@@ -59,7 +59,8 @@ impl Resolver for CnResolver {
             let eligible: Vec<bool> = space
                 .iter()
                 .map(|&u| {
-                    !ctx.commanded[u] && (ctx.uavs[u].mode != Mode::Avoid || ctx.network.in_alert(u))
+                    !ctx.commanded[u]
+                        && (ctx.uavs[u].mode != Mode::Avoid || ctx.network.in_alert(u))
                 })
                 .collect();
             // The open alert has an uncommanded member, which is eligible: never None.
@@ -68,7 +69,16 @@ impl Resolver for CnResolver {
             };
             let k = space[local];
             let command = keep_sense_command(ctx, k).unwrap_or_else(|| {
-                select_sense(ctx.traffic, ctx.network, ctx.uavs, k, &space, ctx.t, ctx.params).command
+                select_sense(
+                    ctx.traffic,
+                    ctx.network,
+                    ctx.uavs,
+                    k,
+                    &space,
+                    ctx.t,
+                    ctx.params,
+                )
+                .command
             });
             ctx.record_key_node(k, self.method.as_str(), &space);
             ctx.command(k, command);
@@ -86,13 +96,16 @@ fn keep_sense_command(ctx: &StepContext<'_>, k: usize) -> Option<VerticalCommand
     let uav = &ctx.uavs[k];
     let previous = uav.command.filter(|_| uav.mode == Mode::Avoid)?;
     let intruder = most_urgent_intruder(ctx.traffic, ctx.network, k, ctx.params).map(|(j, _)| j);
-    let plan = |sense| vertical_command(ctx.traffic, ctx.uavs, k, intruder, sense, ctx.t, ctx.params);
+    let plan =
+        |sense| vertical_command(ctx.traffic, ctx.uavs, k, intruder, sense, ctx.t, ctx.params);
     let kept = plan(previous.sense)?;
     if kept.reachable {
         return Some(kept.command);
     }
     match plan(previous.sense.opposite()) {
-        Some(reversal) if reversal.reachable || reversal.violation_m < kept.violation_m - 1.0 => None,
+        Some(reversal) if reversal.reachable || reversal.violation_m < kept.violation_m - 1.0 => {
+            None
+        }
         _ => Some(kept.command),
     }
 }

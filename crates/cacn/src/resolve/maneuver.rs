@@ -38,11 +38,7 @@ pub fn most_urgent_intruder(
     candidates
         .into_iter()
         .map(|j| (j, traffic.geometry(k, j, &th)))
-        .min_by(|(ja, a), (jb, b)| {
-            urgency(a)
-                .total_cmp(&urgency(b))
-                .then(ja.cmp(jb))
-        })
+        .min_by(|(ja, a), (jb, b)| urgency(a).total_cmp(&urgency(b)).then(ja.cmp(jb)))
 }
 
 /// Time left to act on a pair: negative inside DMOD (already there), else modified tau, else
@@ -78,7 +74,12 @@ pub fn predicted_altitude(u: &Uav, vz: Real, t: Real) -> Real {
         _ => None,
     };
     match stop {
-        Some(level) if (level - u.pos.z) * vz >= 0.0 && (linear - u.pos.z).abs() > (level - u.pos.z).abs() => level,
+        Some(level)
+            if (level - u.pos.z) * vz >= 0.0
+                && (linear - u.pos.z).abs() > (level - u.pos.z).abs() =>
+        {
+            level
+        }
         _ => linear,
     }
 }
@@ -89,7 +90,12 @@ pub fn predicted_altitude(u: &Uav, vz: Real, t: Real) -> Real {
 ///
 /// # Complexity
 /// O(n).
-pub fn level_constraints(traffic: &Traffic, uavs: &[Uav], k: usize, params: &Params) -> Vec<LevelConstraint> {
+pub fn level_constraints(
+    traffic: &Traffic,
+    uavs: &[Uav],
+    k: usize,
+    params: &Params,
+) -> Vec<LevelConstraint> {
     let radius = params.dmod_m.max(params.separation_m) * params.margin;
     let mut out = Vec::new();
     for j in 0..traffic.len() {
@@ -123,7 +129,12 @@ pub fn level_constraints(traffic: &Traffic, uavs: &[Uav], k: usize, params: &Par
 /// Returns `None` when the target lies beyond the floor or the ceiling, or beyond the level of
 /// a UAV that is already horizontally within the protected radius on that side: crossing its
 /// level now cannot be done without losing separation, so that sense is closed.
-pub fn target_altitude(z_k: Real, sense: Sense, constraints: &[LevelConstraint], params: &Params) -> Option<Real> {
+pub fn target_altitude(
+    z_k: Real,
+    sense: Sense,
+    constraints: &[LevelConstraint],
+    params: &Params,
+) -> Option<Real> {
     let s = sense.sign();
     let gap = params.margin * params.separation_m;
     let mut z = z_k;
@@ -149,7 +160,9 @@ pub fn target_altitude(z_k: Real, sense: Sense, constraints: &[LevelConstraint],
     if s * z > wall {
         return None;
     }
-    (params.min_altitude_m..=params.max_altitude_m).contains(&z).then_some(z)
+    (params.min_altitude_m..=params.max_altitude_m)
+        .contains(&z)
+        .then_some(z)
 }
 
 /// A command and whether it can be flown in time.
@@ -168,7 +181,13 @@ pub struct PlannedCommand {
 /// from `z_k` toward `target` at `rate`: for each constraint, k's altitude range during the
 /// time the other UAV is horizontally close must lie wholly above its top plus the gap or
 /// wholly below its bottom minus the gap.
-fn path_violation(z_k: Real, target: Real, rate: Real, constraints: &[LevelConstraint], gap: Real) -> Real {
+fn path_violation(
+    z_k: Real,
+    target: Real,
+    rate: Real,
+    constraints: &[LevelConstraint],
+    gap: Real,
+) -> Real {
     let dz = target - z_k;
     let at = |t: Real| z_k + dz.signum() * (rate * t).min(dz.abs());
     constraints
@@ -177,7 +196,11 @@ fn path_violation(z_k: Real, target: Real, rate: Real, constraints: &[LevelConst
             let (za, zb) = (at(c.t_in), at(c.t_out));
             let (a, b) = (za.min(zb), za.max(zb));
             let (lo, hi) = (c.lo - gap, c.hi + gap);
-            if b <= lo || a >= hi { 0.0 } else { (b - lo).min(hi - a) }
+            if b <= lo || a >= hi {
+                0.0
+            } else {
+                (b - lo).min(hi - a)
+            }
         })
         .fold(0.0, Real::max)
 }
@@ -210,7 +233,12 @@ pub fn vertical_command(
     let t_cpa = intruder.map_or(0.0, |j| traffic.geometry(k, j, &th).cpa.t_cpa);
     let spec_rate = ((target_z - z_k).abs() / t_cpa.max(params.step_s)).clamp(1e-3, max_rate);
     let mut rates = vec![spec_rate];
-    rates.extend([0.125, 0.25, 0.5, 0.75, 1.0].map(|f| f * max_rate).into_iter().filter(|&r| r > spec_rate));
+    rates.extend(
+        [0.125, 0.25, 0.5, 0.75, 1.0]
+            .map(|f| f * max_rate)
+            .into_iter()
+            .filter(|&r| r > spec_rate),
+    );
     let mut best = (Real::INFINITY, spec_rate);
     for &rate in &rates {
         let v = path_violation(z_k, target_z, rate, &constraints, gap);
@@ -247,7 +275,13 @@ pub fn commanded_velocity(uav: &Uav, cmd: &VerticalCommand, params: &Params) -> 
 /// Whether UAV `k`, now avoiding, may start back to its route (spec §6): it has no alert, its
 /// intruder is past its closest approach (or will pass at least m·S away horizontally) and at
 /// least S away, and flying the return raises no alert with anyone.
-pub fn may_return(traffic: &Traffic, network: &ThreatNetwork, uavs: &[Uav], k: usize, params: &Params) -> bool {
+pub fn may_return(
+    traffic: &Traffic,
+    network: &ThreatNetwork,
+    uavs: &[Uav],
+    k: usize,
+    params: &Params,
+) -> bool {
     let uav = &uavs[k];
     let Some(cmd) = uav.command else {
         return true;

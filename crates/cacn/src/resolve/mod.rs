@@ -11,12 +11,15 @@ mod tcas;
 
 pub use cn::CnResolver;
 pub use mvp::{
-    ConflictSet, MvpResolver, Responsibility, VerticalCorrection, VerticalShare, responsibility, time_to_goal,
-    vertical_corrections, vertical_share,
+    ConflictSet, MvpResolver, Responsibility, VerticalCorrection, VerticalShare, responsibility,
+    time_to_goal, vertical_corrections, vertical_share,
 };
 pub use mvp3d::{Mvp3dResolver, horizontal_correction};
 pub use none::NoResolution;
-pub use orca::{OrcaResolver, VerticalHalfLine, choose_vertical_speed, orca_half_line, vertical_velocity_obstacle};
+pub use orca::{
+    OrcaResolver, VerticalHalfLine, choose_vertical_speed, orca_half_line,
+    vertical_velocity_obstacle,
+};
 pub use tcas::{Encounter, TcasResolver, choose_sense};
 
 use crate::math::Real;
@@ -84,7 +87,8 @@ impl<'a> StepContext<'a> {
     /// Logs the residual threat factor around key node `k`; call after commanding it (eq. 20
     /// measures the threat left after the manoeuvre).
     pub fn record_residual_threat(&mut self, k: usize) {
-        self.rtf_samples.push(residual_threat(self.traffic, k, self.params.rtf_radius()));
+        self.rtf_samples
+            .push(residual_threat(self.traffic, k, self.params.rtf_radius()));
     }
 
     /// Puts UAV `k` on `cmd`: re-plans its step, updates the traffic and the network, logs a
@@ -143,7 +147,10 @@ pub fn residual_threat(traffic: &Traffic, k: usize, radius: Real) -> Real {
     let mut sum = 0.0;
     for (a, &i) in area.iter().enumerate() {
         for &j in &area[a + 1..] {
-            sum += threat_weight(traffic.pos[j] - traffic.pos[i], traffic.vel[j] - traffic.vel[i]);
+            sum += threat_weight(
+                traffic.pos[j] - traffic.pos[i],
+                traffic.vel[j] - traffic.vel[i],
+            );
         }
     }
     sum / area.len() as Real

@@ -197,7 +197,18 @@ mod tests {
 
     /// The ten-node test vector of spec §4 (1-based labels).
     fn ten_node() -> Graph {
-        let e = [(1, 3), (2, 3), (3, 4), (4, 5), (4, 7), (5, 6), (6, 7), (7, 8), (8, 9), (8, 10)];
+        let e = [
+            (1, 3),
+            (2, 3),
+            (3, 4),
+            (4, 5),
+            (4, 7),
+            (5, 6),
+            (6, 7),
+            (7, 8),
+            (8, 9),
+            (8, 10),
+        ];
         let edges: Vec<_> = e.iter().map(|&(a, b)| (a - 1, b - 1, 1.0)).collect();
         Graph::from_edges(10, &edges)
     }
@@ -206,7 +217,10 @@ mod tests {
     fn ten_node_test_vector() {
         let g = ten_node();
         let d = g.hop_distances();
-        let total: usize = (0..10).flat_map(|p| (p + 1..10).map(move |q| (p, q))).map(|(p, q)| d[p][q]).sum();
+        let total: usize = (0..10)
+            .flat_map(|p| (p + 1..10).map(move |q| (p, q)))
+            .map(|(p, q)| d[p][q])
+            .sum();
         assert_eq!(total, 119); // over 45 unordered pairs: l(G) = 119/45
         let im = contraction_importance(&g);
         let close = |a: f64, b: f64| (a - b).abs() < 1e-6;

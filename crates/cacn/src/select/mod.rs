@@ -108,17 +108,32 @@ mod tests {
         let g = Graph::from_edges(5, &[(0, 1, 0.05), (0, 2, 0.01), (0, 3, 0.01), (1, 4, 0.2)]);
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let all = [true; 5];
-        assert_eq!(select_key_node(KeyNodeMethod::Degree, &g, &all, &mut rng), Some(1));
-        assert_eq!(select_key_node(KeyNodeMethod::Contraction, &g, &all, &mut rng), Some(0));
+        assert_eq!(
+            select_key_node(KeyNodeMethod::Degree, &g, &all, &mut rng),
+            Some(1)
+        );
+        assert_eq!(
+            select_key_node(KeyNodeMethod::Contraction, &g, &all, &mut rng),
+            Some(0)
+        );
     }
 
     #[test]
     fn ties_go_to_strength_then_order() {
         let g = Graph::from_edges(2, &[(0, 1, 0.1)]);
         let mut rng = ChaCha8Rng::seed_from_u64(1);
-        assert_eq!(select_key_node(KeyNodeMethod::Contraction, &g, &[true, true], &mut rng), Some(0));
-        assert_eq!(select_key_node(KeyNodeMethod::Contraction, &g, &[false, true], &mut rng), Some(1));
-        assert_eq!(select_key_node(KeyNodeMethod::Degree, &g, &[false, false], &mut rng), None);
+        assert_eq!(
+            select_key_node(KeyNodeMethod::Contraction, &g, &[true, true], &mut rng),
+            Some(0)
+        );
+        assert_eq!(
+            select_key_node(KeyNodeMethod::Contraction, &g, &[false, true], &mut rng),
+            Some(1)
+        );
+        assert_eq!(
+            select_key_node(KeyNodeMethod::Degree, &g, &[false, false], &mut rng),
+            None
+        );
     }
 
     #[test]

@@ -80,15 +80,16 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
             });
         }
         previous_alerts = network.alerts.clone();
-        let snapshot_before = (first_alert.is_none() && !network.alerts.is_empty()).then(|| NetworkSnapshot {
-            t,
-            positions: traffic.pos.clone(),
-            active: traffic.active.clone(),
-            edges: network.graph.edges().collect(),
-            alerts: network.alerts.iter().copied().collect(),
-            collision_space: Vec::new(),
-            key_node: None,
-        });
+        let snapshot_before =
+            (first_alert.is_none() && !network.alerts.is_empty()).then(|| NetworkSnapshot {
+                t,
+                positions: traffic.pos.clone(),
+                active: traffic.active.clone(),
+                edges: network.graph.edges().collect(),
+                alerts: network.alerts.iter().copied().collect(),
+                collision_space: Vec::new(),
+                key_node: None,
+            });
 
         let clock = Instant::now();
         let mut ctx = StepContext::new(t, params, &mut uavs, &mut traffic, &mut network);
@@ -105,7 +106,10 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         // One at a time, each tested against the returns already decided: two UAVs of a pair
         // returning together would meet again.
         for k in 0..n {
-            if commanded[k] || uavs[k].mode != Mode::Avoid || !may_return(&traffic, &network, &uavs, k, params) {
+            if commanded[k]
+                || uavs[k].mode != Mode::Avoid
+                || !may_return(&traffic, &network, &uavs, k, params)
+            {
                 continue;
             }
             uavs[k].mode = Mode::Return;
@@ -121,9 +125,16 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
 
         if let Some(mut snap) = snapshot_before {
             if let Some(Event {
-                kind: EventKind::KeyNode { uav, collision_space, .. },
+                kind:
+                    EventKind::KeyNode {
+                        uav,
+                        collision_space,
+                        ..
+                    },
                 ..
-            }) = step_events.iter().find(|e| matches!(e.kind, EventKind::KeyNode { .. }))
+            }) = step_events
+                .iter()
+                .find(|e| matches!(e.kind, EventKind::KeyNode { .. }))
             {
                 snap.key_node = Some(*uav);
                 snap.collision_space = collision_space.clone();
@@ -209,7 +220,11 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
                 pair: ep.pair,
                 distance_m: ep.min_distance,
                 duration_s: ep.duration,
-                severity: if s > 0.0 { (s - ep.min_distance) / s } else { 0.0 },
+                severity: if s > 0.0 {
+                    (s - ep.min_distance) / s
+                } else {
+                    0.0
+                },
             },
         });
     }
@@ -242,14 +257,22 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         sim_time_s: t,
         arrived: uavs.iter().filter(|u| u.arrived_at.is_some()).count(),
         min_separation_m: report.min.map(|m| m.0),
-        min_separation_pair: report.min.map(|(_, (i, j), _)| (ids[i].clone(), ids[j].clone())),
+        min_separation_pair: report
+            .min
+            .map(|(_, (i, j), _)| (ids[i].clone(), ids[j].clone())),
         min_separation_t: report.min.map(|m| m.2),
         los_events,
         los_time_s: report.los.iter().map(|e| e.duration).sum(),
         los_max_severity: report
             .los
             .iter()
-            .map(|e| if s > 0.0 { (s - e.min_distance) / s } else { 0.0 })
+            .map(|e| {
+                if s > 0.0 {
+                    (s - e.min_distance) / s
+                } else {
+                    0.0
+                }
+            })
             .fold(0.0, Real::max),
         cylinder_violations: report.cylinder.len(),
         conflicts,
@@ -266,7 +289,11 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         extra_time_s: extra_time,
         extra_time_per_uav_s: extra_per_uav,
         extra_path_m: snap_to_zero(flown_len - nominal_len),
-        route_efficiency: if flown_len > 0.0 { nominal_len / flown_len } else { 1.0 },
+        route_efficiency: if flown_len > 0.0 {
+            nominal_len / flown_len
+        } else {
+            1.0
+        },
         compute_s: detect_s + resolve_s,
         detect_s,
         resolve_s,
