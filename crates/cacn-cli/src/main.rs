@@ -36,6 +36,8 @@ enum Command {
     Import(cmd::import::Args),
     /// Print the JSON Schema of scenario files, for editors.
     Schema(cmd::schema::Args),
+    /// Per-step cost of detect-and-resolve at scale, against the all-pairs reference.
+    Bench(cmd::bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Generate(a) => cmd::generate::run(a),
         Command::Import(a) => cmd::import::run(a),
         Command::Schema(a) => cmd::schema::run(a),
+        Command::Bench(a) => cmd::bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

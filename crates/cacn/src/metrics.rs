@@ -71,6 +71,8 @@ use std::collections::BTreeMap;
 
 use crate::detect::{closest_approach_within, interval_within};
 use crate::math::{Vec3, horizontal};
+use crate::network::BroadPhase;
+use crate::network::broad::{UniformGrid, row_candidates, widen};
 
 /// One contiguous episode of a pair (a loss of separation or a cylinder violation).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -125,7 +127,8 @@ impl EpisodeTracker {
 
     fn finish(mut self) -> Vec<Episode> {
         self.closed.extend(self.open.into_values().map(|(e, _)| e));
-        self.closed.sort_by(|a, b| a.start.total_cmp(&b.start).then(a.pair.cmp(&b.pair)));
+        self.closed
+            .sort_by(|a, b| a.start.total_cmp(&b.start).then(a.pair.cmp(&b.pair)));
         self.closed
     }
 }
@@ -164,45 +167,181 @@ impl SeparationMonitor {
     /// Records one step from time `t` of length `dt`: UAV i moved from `from[i]` to `to[i]`
     /// in straight flight; `active[i]` says whether it was in the airspace during the step.
     ///
+    /// Pairs are found through a uniform grid ([`BroadPhase::Grid`]); the result is that of
+    /// [`Self::step_with`] over all pairs, bit for bit.
+    ///
     /// # Complexity
-    /// O(n²) per step.
+    /// O(n·k) per step for k UAVs near each, O(n²) when the UAVs are too sparse for a grid to
+    /// bound the smallest distance.
     pub fn step(&mut self, t: Real, dt: Real, from: &[Vec3], to: &[Vec3], active: &[bool]) {
-        let s = self.separation;
+        self.step_with(t, dt, from, to, active, BroadPhase::Grid);
+    }
+
+    /// [`Self::step`], finding pairs by `phase`; [`BroadPhase::AllPairs`] is the reference.
+    ///
+    /// The grid visits, in the reference's lexicographic order, every pair whose segments can
+    /// come closer than max(S, the smallest distance so far): horizontally within that plus
+    /// the largest relative travel of the step. Only those pairs can start an episode or lower
+    /// the minimum, and the minimum keeps the first pair in that order that reaches it, so
+    /// every output is identical. Before any minimum is known, the radius grows from S until
+    /// a pair is found within it.
+    pub fn step_with(
+        &mut self,
+        t: Real,
+        dt: Real,
+        from: &[Vec3],
+        to: &[Vec3],
+        active: &[bool],
+        phase: BroadPhase,
+    ) {
         let mut los_end = std::collections::BTreeSet::new();
         let mut cyl_end = std::collections::BTreeSet::new();
-        for i in 0..from.len() {
-            if !active[i] {
-                continue;
-            }
-            for j in i + 1..from.len() {
-                if !active[j] {
-                    continue;
-                }
-                let r = from[j] - from[i];
-                let v = ((to[j] - to[i]) - r) / dt;
-                let (d, tau) = closest_approach_within(r, v, dt);
-                if self.min.is_none_or(|(m, _, _)| d < m) {
-                    self.min = Some((d, (i, j), t + tau));
-                }
-                if d >= s {
-                    continue;
-                }
-                if let Some((a, b)) = interval_within(r, v, s, dt) {
-                    self.los.inside((i, j), t, a, b, d);
-                    if b >= dt - 1e-12 {
-                        los_end.insert((i, j));
+        let grid = match phase {
+            BroadPhase::Grid => self.broad_phase(dt, from, to, active),
+            BroadPhase::AllPairs => None,
+        };
+        match grid {
+            None => {
+                for i in 0..from.len() {
+                    if !active[i] {
+                        continue;
+                    }
+                    for (j, &on) in active.iter().enumerate().skip(i + 1) {
+                        if on {
+                            self.visit(i, j, t, dt, from, to, &mut los_end, &mut cyl_end);
+                        }
                     }
                 }
-                if let Some((a, b)) = cylinder_interval(r, v, s, dt) {
-                    self.cylinder.inside((i, j), t, a, b, d);
-                    if b >= dt - 1e-12 {
-                        cyl_end.insert((i, j));
+            }
+            Some((grid, radius)) => {
+                let mut row = Vec::new();
+                let r2max = radius * radius;
+                for i in 0..from.len() {
+                    if !active[i] {
+                        continue;
+                    }
+                    row_candidates(&grid, active, i, &mut row, |j, far| {
+                        far || horizontal(from[j] - from[i]).length_squared() < r2max
+                    });
+                    for &j in &row {
+                        self.visit(i, j, t, dt, from, to, &mut los_end, &mut cyl_end);
                     }
                 }
             }
         }
         self.los.end_step(|p| los_end.contains(p));
         self.cylinder.end_step(|p| cyl_end.contains(p));
+    }
+
+    /// One pair of one step: the reference's body.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn visit(
+        &mut self,
+        i: usize,
+        j: usize,
+        t: Real,
+        dt: Real,
+        from: &[Vec3],
+        to: &[Vec3],
+        los_end: &mut std::collections::BTreeSet<(usize, usize)>,
+        cyl_end: &mut std::collections::BTreeSet<(usize, usize)>,
+    ) {
+        let s = self.separation;
+        let r = from[j] - from[i];
+        let v = ((to[j] - to[i]) - r) / dt;
+        let (d, tau) = closest_approach_within(r, v, dt);
+        if self.min.is_none_or(|(m, _, _)| d < m) {
+            self.min = Some((d, (i, j), t + tau));
+        }
+        if d >= s {
+            return;
+        }
+        if let Some((a, b)) = interval_within(r, v, s, dt) {
+            self.los.inside((i, j), t, a, b, d);
+            if b >= dt - 1e-12 {
+                los_end.insert((i, j));
+            }
+        }
+        if let Some((a, b)) = cylinder_interval(r, v, s, dt) {
+            self.cylinder.inside((i, j), t, a, b, d);
+            if b >= dt - 1e-12 {
+                cyl_end.insert((i, j));
+            }
+        }
+    }
+
+    /// The grid of this step and the horizontal radius within which pairs must be visited;
+    /// `None` when all pairs must be (non-finite input, or a grid that would be one cell).
+    fn broad_phase(
+        &self,
+        dt: Real,
+        from: &[Vec3],
+        to: &[Vec3],
+        active: &[bool],
+    ) -> Option<(UniformGrid, Real)> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return None;
+        }
+        let mut travel: Real = 0.0;
+        for i in 0..from.len() {
+            if active[i] {
+                if !(from[i].is_finite() && to[i].is_finite()) {
+                    return None;
+                }
+                travel = travel.max(horizontal(to[i] - from[i]).length());
+            }
+        }
+        let s = self.separation.max(0.0);
+        let grid_for = |level: Real| {
+            let radius = widen(level + 2.0 * travel);
+            let grid = UniformGrid::new(from.len(), radius, |i| {
+                active[i].then(|| (from[i].x, from[i].y))
+            });
+            (grid, radius)
+        };
+        let level = match self.min {
+            Some((m, _, _)) => s.max(m),
+            None => {
+                // No minimum yet: find a radius within which the smallest distance of the
+                // step lies, so that every pair attaining it is visited.
+                let mut probe = s.max(1.0);
+                loop {
+                    if !probe.is_finite() {
+                        return None;
+                    }
+                    let (grid, radius) = grid_for(probe);
+                    if grid.cell_count() <= 1 {
+                        return None;
+                    }
+                    let mut best = Real::INFINITY;
+                    let mut row = Vec::new();
+                    for i in 0..from.len() {
+                        if !active[i] {
+                            continue;
+                        }
+                        row_candidates(&grid, active, i, &mut row, |j, _| {
+                            horizontal(from[j] - from[i]).length_squared() < radius * radius
+                        });
+                        for &j in &row {
+                            let r = from[j] - from[i];
+                            let v = ((to[j] - to[i]) - r) / dt;
+                            best = best.min(closest_approach_within(r, v, dt).0);
+                        }
+                    }
+                    if best < probe {
+                        break probe;
+                    }
+                    probe = if best.is_finite() {
+                        widen(best)
+                    } else {
+                        probe * 4.0
+                    };
+                }
+            }
+        };
+        let (grid, radius) = grid_for(level);
+        (grid.cell_count() > 1 || !grid.loose().is_empty()).then_some((grid, radius))
     }
 
     /// The report.
@@ -220,9 +359,18 @@ impl SeparationMonitor {
 fn cylinder_interval(r: Vec3, v: Vec3, s: Real, dt: Real) -> Option<(Real, Real)> {
     let rh = horizontal(r);
     let vh = horizontal(v);
-    let (h0, h1) = interval_within(Vec3::new(rh.x, rh.y, 0.0), Vec3::new(vh.x, vh.y, 0.0), s, dt)?;
+    let (h0, h1) = interval_within(
+        Vec3::new(rh.x, rh.y, 0.0),
+        Vec3::new(vh.x, vh.y, 0.0),
+        s,
+        dt,
+    )?;
     let (z0, z1) = if v.z.abs() < 1e-15 {
-        if r.z.abs() < s { (0.0, dt) } else { return None }
+        if r.z.abs() < s {
+            (0.0, dt)
+        } else {
+            return None;
+        }
     } else {
         let a = (-s - r.z) / v.z;
         let b = (s - r.z) / v.z;
@@ -259,13 +407,20 @@ mod tests {
         let mut xi = -50.0;
         for k in 0..8 {
             let from = [Vec3::new(xi, 0.0, 0.0), Vec3::new(-xi, 0.0, 0.0)];
-            let to = [Vec3::new(xi + 10.0, 0.0, 0.0), Vec3::new(-xi - 10.0, 0.0, 0.0)];
+            let to = [
+                Vec3::new(xi + 10.0, 0.0, 0.0),
+                Vec3::new(-xi - 10.0, 0.0, 0.0),
+            ];
             m.step(k as f64, 1.0, &from, &to, &[true, true]);
             xi += 10.0;
         }
         let r = m.finish();
         assert_eq!(r.los.len(), 1);
-        assert!((r.los[0].duration - 3.5).abs() < 1e-9, "{}", r.los[0].duration);
+        assert!(
+            (r.los[0].duration - 3.5).abs() < 1e-9,
+            "{}",
+            r.los[0].duration
+        );
         assert!((r.los[0].start - 3.25).abs() < 1e-9);
         assert!(r.los[0].min_distance < 1e-9);
     }

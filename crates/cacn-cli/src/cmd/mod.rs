@@ -1,6 +1,7 @@
 //! One module per subcommand: its arguments and its `run`.
 
 pub mod batch;
+pub mod bench;
 pub mod demo;
 pub mod detect;
 pub mod generate;

@@ -1,18 +1,22 @@
 //! The threat network (eq. 9-13, spec §3): UAVs as nodes, potential threats as weighted edges,
 //! and the collision spaces, the connected components that hold a traffic alert.
 
+pub mod broad;
 mod graph;
 mod weight;
 
+pub use broad::{BroadPhase, UniformGrid, interaction_reach, traffic_alerts_grid};
 pub use graph::Graph;
 pub use weight::{COINCIDENT_RANGE_M, is_potential_threat, threat_weight};
 
 use std::collections::BTreeSet;
 
+use broad::{NetworkIndex, PARALLEL_CELLS, may_interact};
+
 use crate::detect::{AlertThresholds, PairGeometry, VerticalIntent};
-use crate::math::{Real, Vec3};
+use crate::math::{Real, Vec3, horizontal};
 use crate::motion::Uav;
-use crate::params::Params;
+use crate::params::{EdgeRule, Params};
 
 /// The positions and velocities of every UAV at one moment; inactive (arrived) UAVs take no
 /// part in detection.
@@ -74,7 +78,39 @@ impl Traffic {
     /// The detection quantities of the pair (i, j), relative to i, with their commanded levels.
     pub fn geometry(&self, i: usize, j: usize, th: &AlertThresholds) -> PairGeometry {
         let intent = self.intent(i, j);
-        PairGeometry::with_intent(self.pos[j] - self.pos[i], self.vel[j] - self.vel[i], Some(&intent), th)
+        PairGeometry::with_intent(
+            self.pos[j] - self.pos[i],
+            self.vel[j] - self.vel[i],
+            Some(&intent),
+            th,
+        )
+    }
+}
+
+impl Traffic {
+    /// The detection quantities of the pair (k, j), relative to k, if k flew `vel_k` and
+    /// levelled off after `level_k_s` seconds: [`Self::geometry`] on a copy of the traffic with
+    /// `vel[k] = vel_k` and, where `level_s` has an entry for k, `level_s[k] = level_k_s` (what
+    /// [`Self::refresh`] with k's new plan does), without making the copy.
+    pub fn geometry_as(
+        &self,
+        k: usize,
+        vel_k: Vec3,
+        level_k_s: Real,
+        j: usize,
+        th: &AlertThresholds,
+    ) -> PairGeometry {
+        let mut intent = self.intent(k, j);
+        intent.vz_i = vel_k.z;
+        if k < self.level_s.len() {
+            intent.level_i_s = level_k_s;
+        }
+        PairGeometry::with_intent(
+            self.pos[j] - self.pos[k],
+            self.vel[j] - vel_k,
+            Some(&intent),
+            th,
+        )
     }
 }
 
@@ -91,10 +127,17 @@ pub struct PairStatus {
 
 /// Classifies the pair (i, j) of `traffic`.
 pub fn pair_status(traffic: &Traffic, i: usize, j: usize, params: &Params) -> PairStatus {
-    let th = AlertThresholds::from_params(params);
     let r = traffic.pos[j] - traffic.pos[i];
     let v = traffic.vel[j] - traffic.vel[i];
-    let g = traffic.geometry(i, j, &th);
+    pair_status_of(r, v, &traffic.intent(i, j), params)
+}
+
+/// Classifies a pair with relative position `r = p_j − p_i`, velocity `v = v_j − v_i` and
+/// vertical intents `intent`: [`pair_status`] without the traffic, for predictions in which
+/// one UAV flies a velocity of its own.
+pub fn pair_status_of(r: Vec3, v: Vec3, intent: &VerticalIntent, params: &Params) -> PairStatus {
+    let th = AlertThresholds::from_params(params);
+    let g = PairGeometry::with_intent(r, v, Some(intent), &th);
     let edge = g.ta || is_potential_threat(&g, r, v, params);
     PairStatus {
         ta: g.ta,
@@ -104,40 +147,122 @@ pub fn pair_status(traffic: &Traffic, i: usize, j: usize, params: &Params) -> Pa
 }
 
 /// The threat network of the whole airspace and its alerting pairs.
-#[derive(Debug, Clone, PartialEq, Default)]
+///
+/// Equality compares the graph and the alerts, not how they were found.
+#[derive(Debug, Clone, Default)]
 pub struct ThreatNetwork {
     /// Nodes are UAV indices; inactive UAVs are isolated.
     pub graph: Graph,
-    /// Pairs (i, j), i < j, in traffic alert.
+    /// Pairs (i, j), i < j, in traffic alert. Every one is also an edge of `graph`, which the
+    /// per-UAV queries ([`Self::in_alert`], [`Self::update_node`]) rely on.
     pub alerts: BTreeSet<(usize, usize)>,
+    /// The broad-phase grid of the build, for per-UAV updates and queries; `None` when built
+    /// over all pairs.
+    index: Option<NetworkIndex>,
 }
 
+impl PartialEq for ThreatNetwork {
+    fn eq(&self, other: &Self) -> bool {
+        self.graph == other.graph && self.alerts == other.alerts
+    }
+}
+
+/// Below this many active UAVs the network is built serially: threads would cost more than
+/// they save.
+const PARALLEL_MIN_UAVS: usize = 2048;
+
 impl ThreatNetwork {
-    /// Builds the network over all pairs of active UAVs: the all-pairs reference.
+    /// Builds the network through the uniform-grid broad phase ([`BroadPhase::Grid`]): the
+    /// same network, alerts and adjacency order as the all-pairs reference.
     ///
     /// # Complexity
-    /// O(n²) time.
+    /// O(n·k) time for k UAVs within the interaction reach of each (see [`broad`]), O(n + m)
+    /// space; O(n²) under the literal eq. 9 edge rule, which has no range limit.
     pub fn build(traffic: &Traffic, params: &Params) -> Self {
+        Self::build_with(traffic, params, BroadPhase::Grid)
+    }
+
+    /// Builds the network, finding candidate pairs by `phase`. [`BroadPhase::AllPairs`] is the
+    /// reference: every pair of active UAVs in lexicographic order.
+    ///
+    /// Pairs are classified by [`pair_status`] and inserted in lexicographic order whatever
+    /// the phase, so both give identical networks. With more than one rayon thread and at
+    /// least 2048 active UAVs, the rows are classified in parallel, then inserted in order.
+    ///
+    /// # Complexity
+    /// `Grid`: O(n·k); `AllPairs`: O(n²) time. O(n + m) space.
+    pub fn build_with(traffic: &Traffic, params: &Params, phase: BroadPhase) -> Self {
         let n = traffic.len();
         let mut net = Self {
             graph: Graph::with_nodes(n),
             alerts: BTreeSet::new(),
+            index: None,
         };
-        for i in 0..n {
-            if !traffic.active[i] {
-                continue;
+        let index = match phase {
+            BroadPhase::Grid => {
+                NetworkIndex::build(&traffic.pos, &traffic.vel, &traffic.active, params)
             }
-            for j in i + 1..n {
-                if traffic.active[j] {
-                    net.insert_pair(traffic, i, j, params);
+            BroadPhase::AllPairs => None,
+        };
+        let Some(index) = index else {
+            for i in 0..n {
+                if !traffic.active[i] {
+                    continue;
+                }
+                for j in i + 1..n {
+                    if traffic.active[j] {
+                        net.insert_pair(traffic, i, j, params);
+                    }
                 }
             }
+            return net;
+        };
+        let look = params.t_ta_s.max(params.t_net());
+        let pairs = |cells: std::ops::Range<usize>| {
+            let mut found = Vec::new();
+            index.candidate_pairs(cells, params.dmod_m, params.zthr_m, look, |i, j| {
+                let s = pair_status(traffic, i, j, params);
+                if s.edge || s.ta {
+                    found.push((i, j, s));
+                }
+            });
+            found
+        };
+        let cells = index.grid.cell_count();
+        let active = traffic.active.iter().filter(|&&a| a).count();
+        let mut found: Vec<(usize, usize, PairStatus)> = if rayon::current_num_threads() > 1
+            && active >= PARALLEL_MIN_UAVS
+        {
+            use rayon::prelude::*;
+            (0..cells.div_ceil(PARALLEL_CELLS))
+                .into_par_iter()
+                .flat_map_iter(|c| pairs(c * PARALLEL_CELLS..((c + 1) * PARALLEL_CELLS).min(cells)))
+                .collect()
+        } else {
+            pairs(0..cells)
+        };
+        // Far UAVs skip the prefilter: its algebra is for finite values.
+        index.loose_pairs(&traffic.active, |i, j| {
+            let s = pair_status(traffic, i, j, params);
+            if s.edge || s.ta {
+                found.push((i, j, s));
+            }
+        });
+        // The reference's insertion order, which fixes the adjacency order.
+        found.sort_unstable_by_key(|&(i, j, _)| (i, j));
+        for (i, j, s) in found {
+            net.insert_status(i, j, s);
         }
+        net.index = Some(index);
         net
     }
 
     fn insert_pair(&mut self, traffic: &Traffic, i: usize, j: usize, params: &Params) {
         let s = pair_status(traffic, i, j, params);
+        self.insert_status(i, j, s);
+    }
+
+    fn insert_status(&mut self, i: usize, j: usize, s: PairStatus) {
         if s.ta {
             self.alerts.insert((i, j));
         }
@@ -146,33 +271,249 @@ impl ThreatNetwork {
         }
     }
 
+    /// The broad-phase grid the network was built with, if any.
+    pub fn grid(&self) -> Option<&UniformGrid> {
+        self.index.as_ref().map(|x| &x.grid)
+    }
+
     /// Recomputes every pair of UAV `k` after its velocity changed in `traffic`.
+    ///
+    /// With the grid of the build, only the UAVs in the cells around k are classified; the
+    /// result (edges, weights, alerts, adjacency order) is that of re-classifying every UAV.
+    /// The positions in `traffic` must be those the network was built from (UAVs move only
+    /// between builds); a UAV faster than every UAV at the build is checked against all.
+    ///
+    /// # Complexity
+    /// O(k) with the grid, O(n) without.
     pub fn update_node(&mut self, traffic: &Traffic, k: usize, params: &Params) {
+        // Every alert is an edge: k's alerts are among its neighbours.
+        let neighbours: Vec<usize> = self.graph.neighbors(k).iter().map(|&(b, _)| b).collect();
+        for b in neighbours {
+            self.alerts.remove(&ordered(k, b));
+        }
+        debug_assert!(
+            !self.alerts.iter().any(|&(a, b)| a == k || b == k),
+            "an alert without an edge"
+        );
         self.graph.clear_edges(k);
-        self.alerts.retain(|&(a, b)| a != k && b != k);
         if !traffic.active[k] {
             return;
         }
+        let look = params.t_ta_s.max(params.t_net());
+        if params.edge_rule == EdgeRule::Lookahead
+            && let Some(index) = self
+                .index
+                .as_mut()
+                .filter(|x| x.grid.len() == traffic.len())
+        {
+            let speed_k = traffic.vel[k].length();
+            if speed_k.is_nan() || speed_k > index.speed_max {
+                index.grid.make_loose(k);
+            }
+            let speed_k = speed_k.max(index.speed_max);
+            if let Some(mut near) = index.candidates(k, speed_k, params.dmod_m, look) {
+                // Loose UAVs skip the prefilter: its algebra is for finite values.
+                near.retain(|&j| {
+                    let r = traffic.pos[j] - traffic.pos[k];
+                    let v = traffic.vel[j] - traffic.vel[k];
+                    traffic.active[j]
+                        && (index.is_loose(j)
+                            || may_interact(r, v, params.dmod_m, params.zthr_m, look))
+                });
+                for j in near {
+                    let (a, b) = ordered(k, j);
+                    self.insert_pair(traffic, a, b, params);
+                }
+                return;
+            }
+        }
         for j in 0..traffic.len() {
             if j != k && traffic.active[j] {
-                let (a, b) = if k < j { (k, j) } else { (j, k) };
+                let (a, b) = ordered(k, j);
                 self.insert_pair(traffic, a, b, params);
             }
         }
     }
 
+    /// Every active UAV j ≠ k, ascending, that may come horizontally within `reach_m` of UAV
+    /// `k` within `horizon_s` seconds, when k's horizontal speed is at most `speed_k` and no
+    /// other UAV flies faster than the fastest did at the build: a superset, for the caller to
+    /// test exactly. Without a grid (or when it cannot bound the query), every active UAV but
+    /// k.
+    ///
+    /// This is what lets the resolver's per-key-node scans (level constraints, predictions,
+    /// the return test, the residual-threat area) cost O(k) instead of O(n).
+    ///
+    /// # Complexity
+    /// O(k) with the grid for a reach and horizon up to those of the network, O(n) otherwise.
+    pub fn candidates(
+        &self,
+        traffic: &Traffic,
+        k: usize,
+        speed_k: Real,
+        reach_m: Real,
+        horizon_s: Real,
+    ) -> Vec<usize> {
+        let near = self
+            .index
+            .as_ref()
+            .filter(|x| x.grid.len() == traffic.len())
+            .and_then(|x| x.candidates(k, speed_k, reach_m, horizon_s));
+        match near {
+            Some(mut near) => {
+                near.retain(|&j| traffic.active[j]);
+                near
+            }
+            None => (0..traffic.len())
+                .filter(|&j| j != k && traffic.active[j])
+                .collect(),
+        }
+    }
+
+    /// The edges UAV `k` would have if it flew `vel_k` and levelled off after `level_k_s`
+    /// seconds, everyone else unchanged: (j, ω_kj) for every active j whose pair with k would
+    /// be an edge, ascending j. The same as [`pair_status`] of the pair (k, j) on a copy of
+    /// `traffic` with `vel[k] = vel_k` and, where `level_s` has an entry for k,
+    /// `level_s[k] = level_k_s`, without making the copy and, with the grid, without visiting
+    /// every UAV.
+    ///
+    /// # Complexity
+    /// O(k) with the grid, O(n) without.
+    pub fn predicted_edges(
+        &self,
+        traffic: &Traffic,
+        k: usize,
+        vel_k: Vec3,
+        level_k_s: Real,
+        params: &Params,
+    ) -> Vec<(usize, Real)> {
+        let look = params.t_ta_s.max(params.t_net());
+        let bounded = params.edge_rule == EdgeRule::Lookahead;
+        let near = if bounded {
+            let speed_k = horizontal(vel_k).length();
+            self.candidates(traffic, k, speed_k, params.dmod_m, look)
+        } else {
+            (0..traffic.len())
+                .filter(|&j| j != k && traffic.active[j])
+                .collect()
+        };
+        let mut out = Vec::new();
+        for j in near {
+            let r = traffic.pos[j] - traffic.pos[k];
+            let v = traffic.vel[j] - vel_k;
+            let loose = self
+                .index
+                .as_ref()
+                .is_none_or(|x| x.is_loose(j) || x.is_loose(k));
+            if bounded && !loose && !may_interact(r, v, params.dmod_m, params.zthr_m, look) {
+                continue;
+            }
+            let mut intent = traffic.intent(k, j);
+            intent.vz_i = vel_k.z;
+            if k < traffic.level_s.len() {
+                intent.level_i_s = level_k_s;
+            }
+            let s = pair_status_of(r, v, &intent, params);
+            if s.edge {
+                out.push((j, s.weight));
+            }
+        }
+        out
+    }
+
     /// The collision spaces: connected components holding at least one alerting pair, each
     /// sorted, in order of their smallest UAV.
+    ///
+    /// # Complexity
+    /// O(n + a + Σ c log c) for a alerts and collision spaces of c UAVs.
     pub fn collision_spaces(&self) -> Vec<Vec<usize>> {
-        self.graph
-            .components()
-            .into_iter()
-            .filter(|c| c.len() > 1 && self.alerts.iter().any(|&(a, _)| c.binary_search(&a).is_ok()))
-            .collect()
+        // A search from each alerting UAV not yet reached: the components without an alert,
+        // most of the airspace, are never visited.
+        let mut seen = vec![false; self.graph.node_count()];
+        let mut out = Vec::new();
+        for &(a, _) in &self.alerts {
+            if seen[a] {
+                continue;
+            }
+            seen[a] = true;
+            let mut comp = vec![a];
+            let mut next = 0;
+            while next < comp.len() {
+                let u = comp[next];
+                next += 1;
+                for &(b, _) in self.graph.neighbors(u) {
+                    if !seen[b] {
+                        seen[b] = true;
+                        comp.push(b);
+                    }
+                }
+            }
+            if comp.len() > 1 {
+                comp.sort_unstable();
+                out.push(comp);
+            }
+        }
+        out.sort_unstable_by_key(|c| c[0]);
+        out
+    }
+
+    /// The collision space that holds UAV `a`, if any: the entry of
+    /// [`Self::collision_spaces`] that contains `a`, found by a search from `a` alone.
+    ///
+    /// # Complexity
+    /// O(c log c + c log a) for a component of c nodes (and its edges) and a alerts.
+    pub fn collision_space_of(&self, a: usize) -> Option<Vec<usize>> {
+        let mut comp = vec![a];
+        let mut seen = std::collections::HashSet::from([a]);
+        let mut next = 0;
+        while next < comp.len() {
+            let u = comp[next];
+            next += 1;
+            for &(b, _) in self.graph.neighbors(u) {
+                if seen.insert(b) {
+                    comp.push(b);
+                }
+            }
+        }
+        comp.sort_unstable();
+        let alerting = comp
+            .iter()
+            .any(|&u| self.alerts.range((u, 0)..=(u, usize::MAX)).next().is_some());
+        (comp.len() > 1 && alerting).then_some(comp)
+    }
+
+    /// The UAVs in traffic alert with `k`, ascending.
+    ///
+    /// # Complexity
+    /// O(d log a) for d neighbours of k (every alert is an edge).
+    pub fn alert_partners(&self, k: usize) -> Vec<usize> {
+        let mut out: Vec<usize> = self
+            .graph
+            .neighbors(k)
+            .iter()
+            .map(|&(b, _)| b)
+            .filter(|&b| self.alerts.contains(&ordered(k, b)))
+            .collect();
+        out.sort_unstable();
+        out
     }
 
     /// Whether UAV `k` is in any alerting pair.
+    ///
+    /// # Complexity
+    /// O(d log a) for d neighbours of k (every alert is an edge).
     pub fn in_alert(&self, k: usize) -> bool {
-        self.alerts.iter().any(|&(a, b)| a == k || b == k)
+        let found = self
+            .graph
+            .neighbors(k)
+            .iter()
+            .any(|&(b, _)| self.alerts.contains(&ordered(k, b)));
+        debug_assert_eq!(found, self.alerts.iter().any(|&(a, b)| a == k || b == k));
+        found
     }
+}
+
+/// The pair (a, b) in increasing order.
+fn ordered(a: usize, b: usize) -> (usize, usize) {
+    if a < b { (a, b) } else { (b, a) }
 }

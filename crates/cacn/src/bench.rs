@@ -1,0 +1,487 @@
+//! Per-step cost at scale (issue 5): the simulation step of [`crate::sim::run`] on a random
+//! airspace of thousands of UAVs, timed phase by phase, with the broad phase or with the
+//! all-pairs reference.
+//!
+//! A step here is the step of `sim::run` without its trajectory log: every UAV plans its step
+//! ([`Uav::plan_step`]); the threat network and its alerts are built
+//! ([`ThreatNetwork::build_with`]); the resolver commands key UAVs ([`Resolver::resolve`]
+//! through a [`StepContext`]); UAVs clear of their threats start back
+//! ([`may_return`]); everyone moves ([`Uav::advance`]) and the separation monitor records the
+//! step ([`SeparationMonitor::step_with`]). The two runs of a comparison fly the same UAVs,
+//! so they must end in the same state; [`BenchRun::digest`] checks it.
+
+use std::hash::{Hash, Hasher};
+use std::time::Instant;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::math::{Real, Vec3};
+use crate::metrics::SeparationMonitor;
+use crate::motion::{Mode, Uav};
+use crate::network::{BroadPhase, ThreatNetwork, Traffic};
+use crate::params::Params;
+use crate::resolve::maneuver::may_return;
+use crate::resolve::{StepContext, UnknownMethod, resolver_by_name};
+use crate::scenario::{Scenario, UavSpec};
+
+/// The paper's traffic density (UAVs per km²): its random scenarios put 24 to 48 UAVs in a
+/// circle of about 1 km radius (section 4.2, spec §9), 7.6 to 15.3 per km²; the densest is the
+/// default.
+pub const PAPER_DENSITY_PER_KM2: Real = 48.0 / std::f64::consts::PI;
+
+/// What to benchmark.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BenchOptions {
+    /// Number of UAVs.
+    pub uavs: usize,
+    /// Steps to time.
+    pub steps: usize,
+    /// Traffic density (UAVs per km² of the square of starts).
+    pub density_per_km2: Real,
+    /// Resolution method, by its `--method` name.
+    pub method: String,
+    /// Altitude band [low, high] of the UAVs (m); each flies level at its altitude.
+    pub altitude_m: (Real, Real),
+    /// Cruise speed (m/s).
+    pub speed_mps: Real,
+    /// Seed of the airspace and of the resolver.
+    pub seed: u64,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        Self {
+            uavs: 1000,
+            steps: 20,
+            density_per_km2: PAPER_DENSITY_PER_KM2,
+            method: "contraction".to_string(),
+            altitude_m: (500.0, 800.0),
+            speed_mps: 10.0,
+            seed: 1,
+        }
+    }
+}
+
+/// Random airspace: `uavs` UAVs start uniformly in a square of √(uavs/density) km side,
+/// centred on the origin, at least 1.5 separations apart, at uniform altitudes of the band,
+/// each on a level straight route of 20 km in a uniformly random heading, at `speed_mps`.
+/// The same layout as [`crate::generate::random_airspace`], drawn in O(n) through a grid so
+/// that a hundred thousand UAVs take a fraction of a second.
+pub fn airspace(o: &BenchOptions) -> Scenario {
+    let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
+    rng.set_stream(0x6265_6e63_685f_6169);
+    let params = Params {
+        speed_mps: o.speed_mps,
+        seed: o.seed,
+        ..Params::default()
+    };
+    let gap = params.separation_m * 1.5;
+    let side = if o.density_per_km2 > 0.0 {
+        1000.0 * (o.uavs as Real / o.density_per_km2).sqrt()
+    } else {
+        0.0
+    };
+    let half = side / 2.0;
+    let (lo, hi) = o.altitude_m;
+    let cell = gap.max(1e-9);
+    let mut taken: std::collections::HashMap<(i64, i64), Vec<Vec3>> = Default::default();
+    let mut uavs = Vec::with_capacity(o.uavs);
+    let mut tries = 0usize;
+    while uavs.len() < o.uavs && tries < 20 * o.uavs + 1000 {
+        tries += 1;
+        let x = if half > 0.0 {
+            rng.random_range(-half..half)
+        } else {
+            0.0
+        };
+        let y = if half > 0.0 {
+            rng.random_range(-half..half)
+        } else {
+            0.0
+        };
+        let z = if hi > lo {
+            rng.random_range(lo..hi)
+        } else {
+            lo
+        };
+        let heading: Real = rng.random_range(0.0..std::f64::consts::TAU);
+        let start = Vec3::new(x, y, z);
+        let (cx, cy) = ((x / cell).floor() as i64, (y / cell).floor() as i64);
+        let close = (-1..=1).any(|dx| {
+            (-1..=1).any(|dy| {
+                taken
+                    .get(&(cx + dx, cy + dy))
+                    .is_some_and(|v| v.iter().any(|&p| (p - start).length() < gap))
+            })
+        });
+        if close {
+            continue;
+        }
+        taken.entry((cx, cy)).or_default().push(start);
+        let goal = start + Vec3::new(heading.cos(), heading.sin(), 0.0) * 20_000.0;
+        uavs.push(UavSpec {
+            id: format!("UAV{}", uavs.len() + 1),
+            start,
+            goal,
+            speed_mps: None,
+        });
+    }
+    Scenario {
+        name: Some(format!(
+            "bench-n{}-d{:.1}-s{}",
+            o.uavs, o.density_per_km2, o.seed
+        )),
+        params,
+        uavs,
+        ..Scenario::default()
+    }
+}
+
+/// Wall time of each phase of one step (s).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepTimes {
+    /// Guidance: every UAV plans its step.
+    pub plan: Real,
+    /// Detection: the threat network and its alerts, found by the broad phase (or all pairs)
+    /// and classified pair by pair in one pass.
+    pub detect: Real,
+    /// The collision spaces: components of the network that hold an alert.
+    pub network: Real,
+    /// Selection and commands: the resolver (key nodes, senses, manoeuvres, re-prediction).
+    pub resolve: Real,
+    /// The return test of every avoiding UAV.
+    pub returns: Real,
+    /// Motion and the separation monitor.
+    pub advance: Real,
+    /// The whole step.
+    pub total: Real,
+}
+
+/// What a step found, to see the load behind the times.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StepLoad {
+    /// Pairs in traffic alert.
+    pub alerts: usize,
+    /// Edges of the threat network.
+    pub edges: usize,
+    /// Collision spaces.
+    pub spaces: usize,
+    /// UAVs in the largest collision space.
+    pub largest_space: usize,
+    /// Key-node selections made by the resolver.
+    pub key_nodes: usize,
+    /// UAVs avoiding after the step's commands.
+    pub avoiding: usize,
+}
+
+/// One timed run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BenchRun {
+    /// How pairs were found.
+    pub phase: BroadPhase,
+    /// UAVs actually placed (fewer than asked only at densities too high for the spacing).
+    pub uavs: usize,
+    /// Per-step wall-clock times.
+    pub times: Vec<StepTimes>,
+    /// Per-step CPU times of the thread that ran the step (work of other threads excluded),
+    /// where the system tells them (Unix): on a shared machine they leave out the time spent
+    /// waiting for a core. Empty when unavailable.
+    pub cpu_times: Vec<StepTimes>,
+    /// Per-step load.
+    pub load: Vec<StepLoad>,
+    /// Peak resident memory of the process during the run (MB), where the system tells it.
+    pub peak_rss_mb: Option<Real>,
+    /// Losses of separation and smallest distance seen by the monitor.
+    pub los_events: usize,
+    /// Smallest 3D distance over the run (m).
+    pub min_separation_m: Option<Real>,
+    /// A digest of the final state of every UAV and of the events: equal digests, same flight.
+    pub digest: u64,
+}
+
+/// The median and the 99th percentile (nearest rank) of `xs`.
+pub fn median_p99(xs: &[Real]) -> (Real, Real) {
+    if xs.is_empty() {
+        return (Real::NAN, Real::NAN);
+    }
+    let mut v = xs.to_vec();
+    v.sort_by(Real::total_cmp);
+    let n = v.len();
+    let median = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    };
+    let rank = ((0.99 * n as Real).ceil() as usize).clamp(1, n);
+    (median, v[rank - 1])
+}
+
+impl BenchRun {
+    /// Median and p99 of one phase, wall clock, in milliseconds.
+    pub fn ms(&self, phase: impl Fn(&StepTimes) -> Real) -> (Real, Real) {
+        let xs: Vec<Real> = self.times.iter().map(|t| phase(t) * 1e3).collect();
+        median_p99(&xs)
+    }
+
+    /// Median and p99 of one phase, thread CPU time, in milliseconds; `None` when unavailable.
+    pub fn cpu_ms(&self, phase: impl Fn(&StepTimes) -> Real) -> Option<(Real, Real)> {
+        if self.cpu_times.is_empty() {
+            return None;
+        }
+        let xs: Vec<Real> = self.cpu_times.iter().map(|t| phase(t) * 1e3).collect();
+        Some(median_p99(&xs))
+    }
+}
+
+/// The CPU time this thread has run (s): `CLOCK_THREAD_CPUTIME_ID`, on Unix.
+pub fn thread_cpu_s() -> Option<Real> {
+    #[cfg(unix)]
+    {
+        let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+        Some(t.tv_sec as Real + t.tv_nsec as Real * 1e-9)
+    }
+    #[cfg(not(unix))]
+    {
+        None
+    }
+}
+
+/// Wall-clock and thread CPU time since the last lap.
+struct Clock {
+    wall: Instant,
+    cpu: Option<Real>,
+}
+
+impl Clock {
+    fn start() -> Self {
+        Self {
+            wall: Instant::now(),
+            cpu: thread_cpu_s(),
+        }
+    }
+
+    /// (wall, cpu) seconds since the last lap, and restart.
+    fn lap(&mut self) -> (Real, Real) {
+        let wall = self.wall.elapsed().as_secs_f64();
+        let now = thread_cpu_s();
+        let cpu = match (self.cpu, now) {
+            (Some(a), Some(b)) => b - a,
+            _ => Real::NAN,
+        };
+        *self = Self {
+            wall: Instant::now(),
+            cpu: now,
+        };
+        (wall, cpu)
+    }
+}
+
+/// The peak resident set size of this process (MB), from `/proc/self/status` (Linux).
+pub fn peak_rss_mb() -> Option<Real> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: Real = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Resets the peak resident set size to the current one, so the next [`peak_rss_mb`] is the
+/// peak of what follows (Linux 4.0 and later; a no-op elsewhere).
+pub fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// Flies `scenario` for `steps` steps with the resolver called `method`, finding pairs by
+/// `phase`, and times every phase of every step.
+///
+/// # Errors
+/// [`UnknownMethod`] when `method` is not a resolver's name.
+pub fn run_scenario(
+    scenario: &Scenario,
+    steps: usize,
+    method: &str,
+    phase: BroadPhase,
+) -> Result<BenchRun, UnknownMethod> {
+    let mut resolver = resolver_by_name(method, scenario.params.seed)?;
+    reset_peak_rss();
+    let params = &scenario.params;
+    let dt = params.step_s;
+    let n = scenario.uavs.len();
+    let mut uavs: Vec<Uav> = (0..n)
+        .map(|i| {
+            let u = &scenario.uavs[i];
+            Uav::new(u.start, u.goal, scenario.speed_of(i), params)
+        })
+        .collect();
+    let mut monitor = SeparationMonitor::new(params.separation_m);
+    let mut times = Vec::with_capacity(steps);
+    let mut cpu_times = Vec::with_capacity(steps);
+    let mut load = Vec::with_capacity(steps);
+    let mut events = std::collections::hash_map::DefaultHasher::new();
+    let mut t = 0.0;
+    for step in 0..steps {
+        let (mut st, mut cpu) = (StepTimes::default(), StepTimes::default());
+        let mut whole = Clock::start();
+        let mut clock = Clock::start();
+        for u in uavs.iter_mut() {
+            u.plan_step(params);
+        }
+        (st.plan, cpu.plan) = clock.lap();
+
+        let mut traffic = Traffic::from_uavs(&uavs);
+        let mut network = ThreatNetwork::build_with(&traffic, params, phase);
+        (st.detect, cpu.detect) = clock.lap();
+
+        let spaces = network.collision_spaces();
+        (st.network, cpu.network) = clock.lap();
+        let mut ld = StepLoad {
+            alerts: network.alerts.len(),
+            edges: network.graph.edge_count(),
+            spaces: spaces.len(),
+            largest_space: spaces.iter().map(Vec::len).max().unwrap_or(0),
+            ..StepLoad::default()
+        };
+
+        let mut ctx = StepContext::new(t, params, &mut uavs, &mut traffic, &mut network);
+        resolver.resolve(&mut ctx);
+        let StepContext {
+            commanded,
+            events: step_events,
+            key_nodes,
+            ..
+        } = ctx;
+        (st.resolve, cpu.resolve) = clock.lap();
+        ld.key_nodes = key_nodes.len();
+
+        let mut returning = Vec::new();
+        for k in 0..n {
+            if !commanded[k]
+                && uavs[k].mode == Mode::Avoid
+                && may_return(&traffic, &network, &uavs, k, params)
+            {
+                returning.push(k);
+            }
+        }
+        for &k in &returning {
+            uavs[k].mode = Mode::Return;
+            uavs[k].plan_step(params);
+            traffic.refresh(k, &uavs[k]);
+        }
+        (st.returns, cpu.returns) = clock.lap();
+        ld.avoiding = uavs.iter().filter(|u| u.mode == Mode::Avoid).count();
+
+        let from: Vec<Vec3> = uavs.iter().map(|u| u.pos).collect();
+        let was_active: Vec<bool> = uavs.iter().map(Uav::is_active).collect();
+        for u in uavs.iter_mut() {
+            u.advance(t, params);
+        }
+        let to: Vec<Vec3> = uavs.iter().map(|u| u.pos).collect();
+        monitor.step_with(t, dt, &from, &to, &was_active, phase);
+        (st.advance, cpu.advance) = clock.lap();
+        (st.total, cpu.total) = whole.lap();
+
+        (step, step_events.len(), &key_nodes, &returning).hash(&mut events);
+        times.push(st);
+        cpu_times.push(cpu);
+        load.push(ld);
+        t = (step + 1) as Real * dt;
+    }
+    let peak = peak_rss_mb();
+    let report = monitor.finish();
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    events.finish().hash(&mut h);
+    for u in &uavs {
+        for x in [u.pos.x, u.pos.y, u.pos.z, u.pitch, u.heading] {
+            x.to_bits().hash(&mut h);
+        }
+        (u.mode as u8).hash(&mut h);
+        u.command.map(|c| c.target_z.to_bits()).hash(&mut h);
+    }
+    report.min.map(|m| (m.0.to_bits(), m.1)).hash(&mut h);
+    report.los.len().hash(&mut h);
+    Ok(BenchRun {
+        phase,
+        uavs: n,
+        times,
+        cpu_times: if thread_cpu_s().is_some() {
+            cpu_times
+        } else {
+            Vec::new()
+        },
+        load,
+        peak_rss_mb: peak,
+        los_events: report.los.len(),
+        min_separation_m: report.min.map(|m| m.0),
+        digest: h.finish(),
+    })
+}
+
+/// Builds the airspace of `o` and times it with `phase` (see [`run_scenario`]).
+///
+/// # Errors
+/// [`UnknownMethod`] when `o.method` is not a resolver's name.
+///
+/// # Examples
+/// ```
+/// use cacn::bench::{BenchOptions, run};
+/// use cacn::network::BroadPhase;
+/// let o = BenchOptions { uavs: 200, steps: 3, ..BenchOptions::default() };
+/// let grid = run(&o, BroadPhase::Grid).unwrap();
+/// let reference = run(&o, BroadPhase::AllPairs).unwrap();
+/// assert_eq!(grid.times.len(), 3);
+/// assert_eq!(grid.digest, reference.digest);
+/// ```
+pub fn run(o: &BenchOptions, phase: BroadPhase) -> Result<BenchRun, UnknownMethod> {
+    let scenario = airspace(o);
+    run_scenario(&scenario, o.steps, &o.method, phase)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn airspace_has_the_density_and_spacing_asked() {
+        let o = BenchOptions {
+            uavs: 2000,
+            ..BenchOptions::default()
+        };
+        let s = airspace(&o);
+        assert_eq!(s.uavs.len(), 2000);
+        let side = 1000.0 * (2000.0 / PAPER_DENSITY_PER_KM2).sqrt();
+        for u in &s.uavs {
+            assert!(u.start.x.abs() <= side / 2.0 && u.start.y.abs() <= side / 2.0);
+            assert!((500.0..800.0).contains(&u.start.z));
+            assert_eq!(u.goal.z, u.start.z);
+        }
+        // Nobody starts within 1.5 separations of another.
+        for (a, u) in s.uavs.iter().enumerate() {
+            for w in &s.uavs[a + 1..] {
+                assert!((u.start - w.start).length() >= 52.5);
+            }
+        }
+    }
+
+    #[test]
+    fn percentiles_by_nearest_rank() {
+        let xs: Vec<Real> = (1..=100).map(Real::from).collect();
+        assert_eq!(median_p99(&xs), (50.5, 99.0));
+        assert_eq!(median_p99(&[3.0, 1.0, 2.0]), (2.0, 3.0));
+    }
+
+    #[test]
+    fn grid_and_reference_fly_the_same() {
+        let o = BenchOptions {
+            uavs: 400,
+            steps: 6,
+            density_per_km2: 60.0,
+            altitude_m: (500.0, 520.0),
+            ..BenchOptions::default()
+        };
+        let g = run(&o, BroadPhase::Grid).unwrap();
+        let r = run(&o, BroadPhase::AllPairs).unwrap();
+        assert_eq!(g.load, r.load);
+        assert_eq!(g.digest, r.digest);
+        assert!(g.load.iter().any(|l| l.alerts > 0 && l.key_nodes > 0));
+    }
+}
