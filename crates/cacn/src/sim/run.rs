@@ -160,18 +160,10 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
                 })
                 .min_by(Real::total_cmp);
             rows.push(TrajectoryRow {
-                t,
-                uav: i,
-                pos: u.pos,
-                vel: u.velocity(),
-                heading: u.heading,
-                pitch: if u.is_active() { u.pitch } else { 0.0 },
-                mode: u.mode,
-                sense: u.command.map(|c| c.sense),
                 strength: network.graph.strength(i),
                 approaching_time_s: approaching,
-                time_cost_s: u.arrived_at.unwrap_or(t),
                 key_node: key_nodes.contains(&i),
+                ..state_row(t, i, u)
             });
         }
 
@@ -195,20 +187,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
     }
     // The final state, so every trajectory ends where the UAV stopped.
     for (i, u) in uavs.iter().enumerate() {
-        rows.push(TrajectoryRow {
-            t,
-            uav: i,
-            pos: u.pos,
-            vel: u.velocity(),
-            heading: u.heading,
-            pitch: if u.is_active() { u.pitch } else { 0.0 },
-            mode: u.mode,
-            sense: u.command.map(|c| c.sense),
-            strength: 0.0,
-            approaching_time_s: None,
-            time_cost_s: u.arrived_at.unwrap_or(t),
-            key_node: false,
-        });
+        rows.push(state_row(t, i, u));
     }
 
     let report = monitor.finish();
@@ -262,7 +241,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
             .map(|(_, (i, j), _)| (ids[i].clone(), ids[j].clone())),
         min_separation_t: report.min.map(|m| m.2),
         los_events,
-        los_time_s: report.los.iter().map(|e| e.duration).sum(),
+        los_time_s: report.los.iter().map(|e| e.duration).sum::<Real>() + 0.0,
         los_max_severity: report
             .los
             .iter()
@@ -285,7 +264,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         } else {
             rtf_samples.iter().sum::<Real>() / rtf_samples.len() as Real
         },
-        rtf_sum: rtf_samples.iter().sum(),
+        rtf_sum: rtf_samples.iter().sum::<Real>() + 0.0,
         extra_time_s: extra_time,
         extra_time_per_uav_s: extra_per_uav,
         extra_path_m: snap_to_zero(flown_len - nominal_len),
@@ -333,4 +312,22 @@ fn hold_returns_in_alert(ctx: &mut StepContext<'_>) {
 /// Rounding noise of a straight flight (|x| < 1 µs or 1 µm) is reported as the exact 0 it is.
 fn snap_to_zero(x: Real) -> Real {
     if x.abs() < 1e-6 { 0.0 } else { x }
+}
+
+/// The row of UAV `i` at time `t` with its kinematic state; the network attributes empty.
+fn state_row(t: Real, i: usize, u: &Uav) -> TrajectoryRow {
+    TrajectoryRow {
+        t,
+        uav: i,
+        pos: u.pos,
+        vel: u.velocity(),
+        heading: u.heading,
+        pitch: if u.is_active() { u.pitch } else { 0.0 },
+        mode: u.mode,
+        sense: u.command.map(|c| c.sense),
+        strength: 0.0,
+        approaching_time_s: None,
+        time_cost_s: u.arrived_at.unwrap_or(t),
+        key_node: false,
+    }
 }
