@@ -40,7 +40,7 @@ impl Sense {
 
 use crate::math::Real;
 use crate::motion::{Uav, VerticalCommand};
-use crate::network::{Graph, ThreatNetwork, Traffic, pair_status};
+use crate::network::{Graph, ThreatNetwork, Traffic};
 use crate::params::Params;
 use crate::resolve::maneuver::{commanded_velocity, most_urgent_intruder, vertical_command};
 
@@ -87,23 +87,14 @@ fn predicted_network(
     cmd: &VerticalCommand,
     params: &Params,
 ) -> Graph {
-    let mut predicted = traffic.clone();
-    predicted.vel[k] = commanded_velocity(&uavs[k], cmd, params);
-    if let Some(l) = predicted.level_s.get_mut(k) {
-        *l = (cmd.target_z - uavs[k].pos.z).abs() / cmd.rate_mps;
-    }
+    let vel_k = commanded_velocity(&uavs[k], cmd, params);
+    let level_k = (cmd.target_z - uavs[k].pos.z).abs() / cmd.rate_mps;
+    // k's edges against everyone (new encounters included), found through the broad phase.
+    let k_edges = network.predicted_edges(traffic, k, vel_k, level_k, params);
     let mut nodes: Vec<usize> = space.to_vec();
-    let mut k_edges = Vec::new();
-    for j in 0..traffic.len() {
-        if j == k || !traffic.active[j] {
-            continue;
-        }
-        let s = pair_status(&predicted, k, j, params);
-        if s.edge {
-            k_edges.push((j, s.weight));
-            if !nodes.contains(&j) {
-                nodes.push(j);
-            }
+    for &(j, _) in &k_edges {
+        if !nodes.contains(&j) {
+            nodes.push(j);
         }
     }
     let mut g = network.graph.induced(&nodes);
