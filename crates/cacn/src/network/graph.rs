@@ -70,10 +70,11 @@ impl Graph {
 
     /// Every edge once, as (a, b, w) with a < b.
     pub fn edges(&self) -> impl Iterator<Item = (usize, usize, Real)> + '_ {
-        self.adj
-            .iter()
-            .enumerate()
-            .flat_map(|(a, list)| list.iter().filter(move |&&(b, _)| a < b).map(move |&(b, w)| (a, b, w)))
+        self.adj.iter().enumerate().flat_map(|(a, list)| {
+            list.iter()
+                .filter(move |&&(b, _)| a < b)
+                .map(move |&(b, w)| (a, b, w))
+        })
     }
 
     /// Hop distances from `src` by breadth-first search; `usize::MAX` for unreachable nodes.

@@ -62,7 +62,10 @@ mod tests {
 
     #[test]
     fn diverging_and_parallel_pairs_weigh_nothing() {
-        assert_eq!(threat_weight(Vec3::new(100.0, 0.0, 0.0), Vec3::new(5.0, 0.0, 0.0)), 0.0);
+        assert_eq!(
+            threat_weight(Vec3::new(100.0, 0.0, 0.0), Vec3::new(5.0, 0.0, 0.0)),
+            0.0
+        );
         assert_eq!(threat_weight(Vec3::new(100.0, 0.0, 0.0), Vec3::ZERO), 0.0);
     }
 
