@@ -49,12 +49,7 @@ impl Resolver for CnResolver {
                 .find(|&&(a, b)| !ctx.commanded[a] || !ctx.commanded[b])
                 .copied();
             let Some((a, _)) = open else { break };
-            let space = ctx
-                .network
-                .collision_spaces()
-                .into_iter()
-                .find(|c| c.binary_search(&a).is_ok())
-                .unwrap_or_default();
+            let space = ctx.network.collision_space_of(a).unwrap_or_default();
             let graph = ctx.network.graph.induced(&space);
             let eligible: Vec<bool> = space
                 .iter()

@@ -17,19 +17,7 @@ pub fn most_urgent_intruder(
     params: &Params,
 ) -> Option<(usize, PairGeometry)> {
     let th = AlertThresholds::from_params(params);
-    let partners: Vec<usize> = network
-        .alerts
-        .iter()
-        .filter_map(|&(a, b)| {
-            if a == k {
-                Some(b)
-            } else if b == k {
-                Some(a)
-            } else {
-                None
-            }
-        })
-        .collect();
+    let partners = network.alert_partners(k);
     let candidates: Vec<usize> = if partners.is_empty() {
         network.graph.neighbors(k).iter().map(|&(b, _)| b).collect()
     } else {
