@@ -119,7 +119,11 @@ impl Uav {
     /// Seconds until the planned vertical motion stops at the commanded level (avoiding) or at
     /// the route (returning); infinite in straight flight.
     pub fn time_to_level(&self) -> Real {
-        let vz = self.velocity().z;
+        self.time_to_level_at(self.velocity().z)
+    }
+
+    /// [`Uav::time_to_level`] for a known vertical speed `vz` (saves recomputing the velocity).
+    pub fn time_to_level_at(&self, vz: Real) -> Real {
         let level = match (self.mode, self.command) {
             (Mode::Avoid, Some(c)) => c.target_z,
             (Mode::Return, Some(_)) => self.route_altitude_at(self.pos),

@@ -36,11 +36,17 @@ pub struct Traffic {
 impl Traffic {
     /// The traffic of `uavs` now, with their commanded levels.
     pub fn from_uavs(uavs: &[Uav]) -> Self {
+        let vel: Vec<Vec3> = uavs.iter().map(Uav::velocity).collect();
+        let level_s = uavs
+            .iter()
+            .zip(&vel)
+            .map(|(u, v)| u.time_to_level_at(v.z))
+            .collect();
         Self {
             pos: uavs.iter().map(|u| u.pos).collect(),
-            vel: uavs.iter().map(Uav::velocity).collect(),
+            vel,
             active: uavs.iter().map(Uav::is_active).collect(),
-            level_s: uavs.iter().map(Uav::time_to_level).collect(),
+            level_s,
         }
     }
 

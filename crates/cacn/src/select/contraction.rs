@@ -20,13 +20,8 @@ use crate::math::Real;
 /// Returns the sum of d' over unordered pairs of the contracted graph and its node count.
 /// `d` must be the hop distances of a connected graph.
 fn contracted_distance_sum(g: &Graph, d: &[Vec<usize>], i: usize) -> (u64, usize) {
-    let n = g.node_count();
-    let mut in_closed = vec![false; n];
-    in_closed[i] = true;
-    for &(b, _) in g.neighbors(i) {
-        in_closed[b] = true;
-    }
-    let outside: Vec<usize> = (0..n).filter(|&p| !in_closed[p]).collect();
+    let in_closed = closed_neighbourhood(g, i);
+    let outside: Vec<usize> = (0..g.node_count()).filter(|&p| !in_closed[p]).collect();
     let mut sum: u64 = outside.iter().map(|&q| (d[i][q] - 1) as u64).sum();
     for (a, &p) in outside.iter().enumerate() {
         let dpi = d[p][i];
@@ -36,6 +31,25 @@ fn contracted_distance_sum(g: &Graph, d: &[Vec<usize>], i: usize) -> (u64, usize
         }
     }
     (sum, outside.len() + 1)
+}
+
+/// Membership of the closed neighbourhood N[i]: the nodes that contracting i merges.
+fn closed_neighbourhood(g: &Graph, i: usize) -> Vec<bool> {
+    let mut closed = vec![false; g.node_count()];
+    closed[i] = true;
+    for &(b, _) in g.neighbors(i) {
+        closed[b] = true;
+    }
+    closed
+}
+
+/// The sum of hop distances over unordered pairs.
+fn pair_distance_sum(d: &[Vec<usize>]) -> u64 {
+    let n = d.len();
+    (0..n)
+        .flat_map(|p| (p + 1..n).map(move |q| (p, q)))
+        .map(|(p, q)| d[p][q] as u64)
+        .sum()
 }
 
 /// Mean hop distance over unordered pairs of `n` nodes whose distances sum to `sum`.
@@ -72,11 +86,7 @@ pub fn contraction_importance(g: &Graph) -> Vec<Real> {
         return vec![0.0; n];
     }
     let d = g.hop_distances();
-    let total: u64 = (0..n)
-        .flat_map(|p| (p + 1..n).map(move |q| (p, q)))
-        .map(|(p, q)| d[p][q] as u64)
-        .sum();
-    let l = mean_distance(total, n);
+    let l = mean_distance(pair_distance_sum(&d), n);
     (0..n)
         .map(|i| {
             let (sum, n_c) = contracted_distance_sum(g, &d, i);
@@ -109,11 +119,7 @@ pub fn weighted_contraction_importance(g: &Graph) -> Vec<Real> {
         return vec![0.0; n];
     }
     let d = g.hop_distances();
-    let total: u64 = (0..n)
-        .flat_map(|p| (p + 1..n).map(move |q| (p, q)))
-        .map(|(p, q)| d[p][q] as u64)
-        .sum();
-    let l = mean_distance(total, n);
+    let l = mean_distance(pair_distance_sum(&d), n);
     let w_total: Real = g.edges().map(|(_, _, w)| w).sum();
     let cohesion = w_total / (n as Real * l);
     (0..n)
@@ -122,11 +128,7 @@ pub fn weighted_contraction_importance(g: &Graph) -> Vec<Real> {
             if n_c == 1 {
                 return 1.0;
             }
-            let mut in_closed = vec![false; n];
-            in_closed[i] = true;
-            for &(b, _) in g.neighbors(i) {
-                in_closed[b] = true;
-            }
+            let in_closed = closed_neighbourhood(g, i);
             let w_left: Real = g
                 .edges()
                 .filter(|&(a, b, _)| !in_closed[a] && !in_closed[b])
@@ -149,11 +151,7 @@ pub fn contraction_importance_bruteforce(g: &Graph) -> Vec<Real> {
         return vec![0.0; n];
     }
     let d = g.hop_distances();
-    let total: u64 = (0..n)
-        .flat_map(|p| (p + 1..n).map(move |q| (p, q)))
-        .map(|(p, q)| d[p][q] as u64)
-        .sum();
-    let l = mean_distance(total, n);
+    let l = mean_distance(pair_distance_sum(&d), n);
     (0..n)
         .map(|i| {
             let (h, n_c) = contract(g, i);
@@ -175,9 +173,7 @@ pub fn contract(g: &Graph, i: usize) -> (Graph, usize) {
     let n = g.node_count();
     let mut map = vec![0usize; n];
     let mut next = 1;
-    let merged: Vec<bool> = (0..n)
-        .map(|p| p == i || g.neighbors(i).iter().any(|&(b, _)| b == p))
-        .collect();
+    let merged = closed_neighbourhood(g, i);
     for p in 0..n {
         if !merged[p] {
             map[p] = next;

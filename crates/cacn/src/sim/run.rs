@@ -148,16 +148,13 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         events.extend(step_events);
 
         // Log the state at t with the velocity flown from t.
+        let th = crate::detect::AlertThresholds::from_params(params);
         for (i, u) in uavs.iter().enumerate() {
             let approaching = network
                 .graph
                 .neighbors(i)
                 .iter()
-                .filter_map(|&(j, _)| {
-                    traffic
-                        .geometry(i, j, &crate::detect::AlertThresholds::from_params(params))
-                        .tau_mod
-                })
+                .filter_map(|&(j, _)| traffic.geometry(i, j, &th).tau_mod)
                 .min_by(Real::total_cmp);
             rows.push(TrajectoryRow {
                 strength: network.graph.strength(i),
