@@ -164,8 +164,16 @@ pub fn select_sense(
 ) -> SenseDecision {
     let intruder = most_urgent_intruder(traffic, network, k, params);
     let eval = |sense: Sense| {
-        let planned =
-            vertical_command(traffic, uavs, k, intruder.map(|(j, _)| j), sense, t, params);
+        let planned = vertical_command(
+            traffic,
+            network,
+            uavs,
+            k,
+            intruder.map(|(j, _)| j),
+            sense,
+            t,
+            params,
+        );
         let command = planned.map(|p| p.command);
         let (z, r, c) = match &command {
             Some(cmd) => terms(

@@ -91,8 +91,18 @@ fn keep_sense_command(ctx: &StepContext<'_>, k: usize) -> Option<VerticalCommand
     let uav = &ctx.uavs[k];
     let previous = uav.command.filter(|_| uav.mode == Mode::Avoid)?;
     let intruder = most_urgent_intruder(ctx.traffic, ctx.network, k, ctx.params).map(|(j, _)| j);
-    let plan =
-        |sense| vertical_command(ctx.traffic, ctx.uavs, k, intruder, sense, ctx.t, ctx.params);
+    let plan = |sense| {
+        vertical_command(
+            ctx.traffic,
+            ctx.network,
+            ctx.uavs,
+            k,
+            intruder,
+            sense,
+            ctx.t,
+            ctx.params,
+        )
+    };
     let kept = plan(previous.sense)?;
     if kept.reachable {
         return Some(kept.command);

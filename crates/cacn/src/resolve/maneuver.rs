@@ -74,22 +74,26 @@ pub fn predicted_altitude(u: &Uav, vz: Real, t: Real) -> Real {
 
 /// The UAVs whose altitude matters for k's flight-level change: those that are, or will be
 /// within the look-ahead, horizontally closer to k than the protected radius
-/// max(DMOD, S)·m, with their altitude range over that time.
+/// max(DMOD, S)·m, with their altitude range over that time, ascending.
+///
+/// The candidates come from the network's broad phase ([`ThreatNetwork::candidates`]), a
+/// superset of the UAVs that can come that close, each then tested exactly: the result is
+/// that of testing every UAV.
 ///
 /// # Complexity
-/// O(n).
+/// O(c) for c UAVs in the grid cells around k; O(n) for a network built without the grid.
 pub fn level_constraints(
     traffic: &Traffic,
+    network: &ThreatNetwork,
     uavs: &[Uav],
     k: usize,
     params: &Params,
 ) -> Vec<LevelConstraint> {
     let radius = params.dmod_m.max(params.separation_m) * params.margin;
+    let speed_k = horizontal(traffic.vel[k]).length();
+    let near = network.candidates(traffic, k, speed_k, radius, params.t_net());
     let mut out = Vec::new();
-    for j in 0..traffic.len() {
-        if j == k || !traffic.active[j] {
-            continue;
-        }
+    for j in near {
         let r = traffic.pos[j] - traffic.pos[k];
         let v = traffic.vel[j] - traffic.vel[k];
         let flat = |x: crate::math::Vec3| crate::math::Vec3::new(x.x, x.y, 0.0);
@@ -204,6 +208,7 @@ fn path_violation(
 /// Returns `None` when the sense is blocked by the floor or the ceiling.
 pub fn vertical_command(
     traffic: &Traffic,
+    network: &ThreatNetwork,
     uavs: &[Uav],
     k: usize,
     intruder: Option<usize>,
@@ -212,7 +217,7 @@ pub fn vertical_command(
     params: &Params,
 ) -> Option<PlannedCommand> {
     let uav = &uavs[k];
-    let constraints = level_constraints(traffic, uavs, k, params);
+    let constraints = level_constraints(traffic, network, uavs, k, params);
     let z_k = uav.pos.z;
     let target_z = target_altitude(z_k, sense, &constraints, params)?;
     let gap = params.margin * params.separation_m;
@@ -293,8 +298,14 @@ pub fn may_return(
     let mut trial = uav.clone();
     trial.mode = Mode::Return;
     trial.plan_step(params);
-    let mut after = traffic.clone();
-    after.refresh(k, &trial);
+    let vel_k = trial.velocity();
+    let level_k = trial.time_to_level();
     let th = AlertThresholds::from_params(params);
-    (0..traffic.len()).all(|j| j == k || !traffic.active[j] || !after.geometry(k, j, &th).ta)
+    // An alert needs the pair within DMOD horizontally or closing to it within T_TA, so the
+    // broad phase's candidates for that reach hold every UAV the return could alert.
+    let speed_k = horizontal(vel_k).length();
+    network
+        .candidates(traffic, k, speed_k, params.dmod_m, params.t_ta_s)
+        .into_iter()
+        .all(|j| !traffic.geometry_as(k, vel_k, level_k, j, &th).ta)
 }

@@ -87,8 +87,12 @@ impl<'a> StepContext<'a> {
     /// Logs the residual threat factor around key node `k`; call after commanding it (eq. 20
     /// measures the threat left after the manoeuvre).
     pub fn record_residual_threat(&mut self, k: usize) {
-        self.rtf_samples
-            .push(residual_threat(self.traffic, k, self.params.rtf_radius()));
+        self.rtf_samples.push(residual_threat(
+            self.traffic,
+            self.network,
+            k,
+            self.params.rtf_radius(),
+        ));
     }
 
     /// Puts UAV `k` on `cmd`: re-plans its step, updates the traffic and the network, logs a
@@ -137,10 +141,20 @@ impl<'a> StepContext<'a> {
 /// of the pairs among the UAVs within `radius` of k, per UAV of that area, after the manoeuvre.
 ///
 /// The paper leaves t_ij^k undefined; it is read here as ω_ij, the weight of eq. 10.
-pub fn residual_threat(traffic: &Traffic, k: usize, radius: Real) -> Real {
-    let area: Vec<usize> = (0..traffic.len())
-        .filter(|&i| traffic.active[i] && (traffic.pos[i] - traffic.pos[k]).length() <= radius)
-        .collect();
+///
+/// The area is found through the network's broad phase ([`ThreatNetwork::candidates`] with no
+/// look-ahead), then tested exactly: the same UAVs, in the same order, as testing every UAV.
+///
+/// # Complexity
+/// O(c + a²) for c UAVs in the grid cells around k and a in the area; O(n + a²) without the
+/// grid.
+pub fn residual_threat(traffic: &Traffic, network: &ThreatNetwork, k: usize, radius: Real) -> Real {
+    let mut area = network.candidates(traffic, k, 0.0, radius, 0.0);
+    if traffic.active[k] {
+        area.push(k);
+    }
+    area.retain(|&i| (traffic.pos[i] - traffic.pos[k]).length() <= radius);
+    area.sort_unstable();
     if area.is_empty() {
         return 0.0;
     }
