@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use super::maneuver::{most_urgent_intruder, vertical_command};
 use super::{Resolver, StepContext};
 use crate::motion::{Mode, VerticalCommand};
-use crate::select::{KeyNodeMethod, select_key_node};
+use crate::select::{KeyNodeCache, KeyNodeMethod, select_key_node_cached};
 use crate::sense::select_sense;
 
 /// The complex-network resolver with a key-node selection method.
@@ -41,6 +41,9 @@ impl Resolver for CnResolver {
     /// whose command works (they have no alert): re-commanding them would only make the
     /// resolution flap.
     fn resolve(&mut self, ctx: &mut StepContext<'_>) {
+        // One cache per collision space met in this step (spaces change with every command,
+        // and a later pass may come back to an earlier one).
+        let mut caches: Vec<(Vec<usize>, KeyNodeCache)> = Vec::new();
         loop {
             let open = ctx
                 .network
@@ -59,7 +62,20 @@ impl Resolver for CnResolver {
                 })
                 .collect();
             // The open alert has an uncommanded member, which is eligible: never None.
-            let Some(local) = select_key_node(self.method, &graph, &eligible, &mut self.rng) else {
+            let slot = match caches.iter().position(|(s, _)| *s == space) {
+                Some(i) => i,
+                None => {
+                    caches.push((space.clone(), KeyNodeCache::default()));
+                    caches.len() - 1
+                }
+            };
+            let Some(local) = select_key_node_cached(
+                self.method,
+                &graph,
+                &eligible,
+                &mut self.rng,
+                &mut caches[slot].1,
+            ) else {
                 break;
             };
             let k = space[local];

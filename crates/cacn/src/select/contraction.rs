@@ -8,29 +8,176 @@
 use super::super::network::Graph;
 use crate::math::Real;
 
-/// Distances in the graph contracted at `i`, derived from the distances `d` of the original
-/// graph by the paper's O(n²) update rule, stated correctly (spec §4).
-///
-/// For p, q outside the closed neighbourhood N[i]: d'_pq = min(d_pq, d_pi + d_iq − 2), since a
-/// path through the merged node enters it at a neighbour of i (d_pi − 1 hops) and leaves from
-/// another (d_iq − 1 hops). From the merged node to q: d' = d_iq − 1. The paper's rule
-/// ("d' = d − 1 when i lies on a shortest path") is that of contracting a single edge and
-/// undercounts the shortcut of a full contraction.
-///
-/// Returns the sum of d' over unordered pairs of the contracted graph and its node count.
-/// `d` must be the hop distances of a connected graph.
-fn contracted_distance_sum(g: &Graph, d: &[Vec<usize>], i: usize) -> (u64, usize) {
-    let in_closed = closed_neighbourhood(g, i);
-    let outside: Vec<usize> = (0..g.node_count()).filter(|&p| !in_closed[p]).collect();
-    let mut sum: u64 = outside.iter().map(|&q| (d[i][q] - 1) as u64).sum();
-    for (a, &p) in outside.iter().enumerate() {
-        let dpi = d[p][i];
-        for &q in &outside[a + 1..] {
-            let via = dpi + d[i][q] - 2;
-            sum += d[p][q].min(via) as u64;
+/// Hop distances of a connected graph as one flat row-major matrix, with what the update rule
+/// needs of them: computed once per collision space, then every node's contraction costs
+/// O(n²) (spec §4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContractionDistances {
+    n: usize,
+    /// d[p·n + q], hops from p to q.
+    d: Vec<u32>,
+    /// Sum of d over unordered pairs.
+    pair_sum: u64,
+    /// Each node's neighbours (closed neighbourhood minus itself).
+    neighbours: Vec<Vec<usize>>,
+}
+
+impl ContractionDistances {
+    /// The distances of `g` by one breadth-first search per node.
+    ///
+    /// # Complexity
+    /// O(n·(n + m)) time, O(n²) space.
+    pub fn new(g: &Graph) -> Self {
+        let n = g.node_count();
+        let mut d = vec![u32::MAX; n * n];
+        let mut queue = Vec::with_capacity(n);
+        for s in 0..n {
+            let row = &mut d[s * n..(s + 1) * n];
+            row[s] = 0;
+            queue.clear();
+            queue.push(s);
+            let mut next = 0;
+            while next < queue.len() {
+                let a = queue[next];
+                next += 1;
+                let da = row[a] + 1;
+                for &(b, _) in g.neighbors(a) {
+                    if row[b] == u32::MAX {
+                        row[b] = da;
+                        queue.push(b);
+                    }
+                }
+            }
+        }
+        let pair_sum = (0..n)
+            .map(|p| {
+                d[p * n + p + 1..(p + 1) * n]
+                    .iter()
+                    .map(|&x| x as u64)
+                    .sum::<u64>()
+            })
+            .sum();
+        let neighbours = (0..n)
+            .map(|a| g.neighbors(a).iter().map(|&(b, _)| b).collect())
+            .collect();
+        Self {
+            n,
+            d,
+            pair_sum,
+            neighbours,
         }
     }
-    (sum, outside.len() + 1)
+
+    /// Number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.n
+    }
+
+    /// Hops from p to q.
+    pub fn get(&self, p: usize, q: usize) -> u32 {
+        self.d[p * self.n + q]
+    }
+
+    /// Mean hop distance l(G) over unordered pairs.
+    fn mean(&self) -> Real {
+        mean_distance(self.pair_sum, self.n)
+    }
+
+    /// Membership of the closed neighbourhood N[i]: the nodes that contracting i merges.
+    fn closed(&self, i: usize) -> Vec<bool> {
+        let mut closed = vec![false; self.n];
+        closed[i] = true;
+        for &b in &self.neighbours[i] {
+            closed[b] = true;
+        }
+        closed
+    }
+
+    /// Distances in the graph contracted at `i`, derived from these by the paper's O(n²)
+    /// update rule, stated correctly (spec §4): the sum of d' over unordered pairs of the
+    /// contracted graph and its node count.
+    ///
+    /// For p, q outside the closed neighbourhood N[i]: d'_pq = min(d_pq, d_pi + d_iq − 2),
+    /// since a path through the merged node enters it at a neighbour of i (d_pi − 1 hops) and
+    /// leaves from another (d_iq − 1 hops). From the merged node to q: d' = d_iq − 1. The
+    /// paper's rule ("d' = d − 1 when i lies on a shortest path") is that of contracting a
+    /// single edge and undercounts the shortcut of a full contraction.
+    ///
+    /// Each row is summed over every q (a branch-free loop the compiler vectorises), then the
+    /// few q of N[i] are taken out again; the sums are exact integers, so the result is the
+    /// same as summing over the outside pairs alone.
+    pub fn contracted_sum(&self, i: usize) -> (u64, usize) {
+        let n = self.n;
+        let closed = self.closed(i);
+        let row_i = &self.d[i * n..(i + 1) * n];
+        // d_iq − 2 for every q outside N[i] (where d_iq ≥ 2); any value will do inside it,
+        // as those terms are subtracted again with the same value.
+        let via: Vec<u32> = row_i.iter().map(|&x| x.saturating_sub(2)).collect();
+        let inside: Vec<usize> = (0..n).filter(|&q| closed[q]).collect();
+        let mut merged: u64 = 0;
+        let mut ordered: u64 = 0;
+        for p in 0..n {
+            if closed[p] {
+                continue;
+            }
+            merged += (row_i[p] - 1) as u64;
+            let row_p = &self.d[p * n..(p + 1) * n];
+            let dpi = row_i[p];
+            let all: u64 = row_p
+                .iter()
+                .zip(&via)
+                .map(|(&dpq, &v)| dpq.min(dpi + v) as u64)
+                .sum();
+            let taken: u64 = inside
+                .iter()
+                .map(|&q| row_p[q].min(dpi + via[q]) as u64)
+                .sum();
+            // The q = p term is min(0, ·) = 0.
+            ordered += all - taken;
+        }
+        (merged + ordered / 2, n - inside.len() + 1)
+    }
+
+    /// IM(u_i) = 1 − (n − k_i)·l(G*u_i) / (n·l(G)) (eq. 14, unweighted cohesion).
+    pub fn importance(&self, i: usize) -> Real {
+        let n = self.n;
+        if n < 2 {
+            return 0.0;
+        }
+        let l = self.mean();
+        let (sum, n_c) = self.contracted_sum(i);
+        if n_c == 1 {
+            // ∂[G*u] = 1 for a single node.
+            1.0 - 1.0 / (n as Real * l)
+        } else {
+            1.0 - (n_c as Real * mean_distance(sum, n_c)) / (n as Real * l)
+        }
+    }
+
+    /// The literal weighted IM(u_i) of eq. 13-14 (see [`weighted_contraction_importance`]),
+    /// with `w_total` the summed edge weight of `g`, the graph these distances are of.
+    pub fn weighted_importance(&self, g: &Graph, w_total: Real, i: usize) -> Real {
+        let n = self.n;
+        if n < 2 {
+            return 0.0;
+        }
+        let cohesion = w_total / (n as Real * self.mean());
+        let (sum, n_c) = self.contracted_sum(i);
+        if n_c == 1 {
+            return 1.0;
+        }
+        let closed = self.closed(i);
+        let w_left: Real = g
+            .edges()
+            .filter(|&(a, b, _)| !closed[a] && !closed[b])
+            .map(|(_, _, w)| w)
+            .sum();
+        if w_left <= 0.0 {
+            return Real::NEG_INFINITY;
+        }
+        let cohesion_c = w_left / (n_c as Real * mean_distance(sum, n_c));
+        1.0 - cohesion / cohesion_c
+    }
 }
 
 /// Membership of the closed neighbourhood N[i]: the nodes that contracting i merges.
@@ -81,23 +228,8 @@ fn mean_distance(sum: u64, n: usize) -> Real {
 /// assert!(im[0] > im[1]);
 /// ```
 pub fn contraction_importance(g: &Graph) -> Vec<Real> {
-    let n = g.node_count();
-    if n < 2 {
-        return vec![0.0; n];
-    }
-    let d = g.hop_distances();
-    let l = mean_distance(pair_distance_sum(&d), n);
-    (0..n)
-        .map(|i| {
-            let (sum, n_c) = contracted_distance_sum(g, &d, i);
-            if n_c == 1 {
-                // ∂[G*u] = 1 for a single node.
-                1.0 - 1.0 / (n as Real * l)
-            } else {
-                1.0 - (n_c as Real * mean_distance(sum, n_c)) / (n as Real * l)
-            }
-        })
-        .collect()
+    let d = ContractionDistances::new(g);
+    (0..g.node_count()).map(|i| d.importance(i)).collect()
 }
 
 /// The paper's literal weighted variant (eq. 13-14): cohesion ∂[G] = W/(n·l(G)) with W the
@@ -114,32 +246,10 @@ pub fn contraction_importance(g: &Graph) -> Vec<Real> {
 /// # Complexity
 /// O(n³) time, O(n²) space.
 pub fn weighted_contraction_importance(g: &Graph) -> Vec<Real> {
-    let n = g.node_count();
-    if n < 2 {
-        return vec![0.0; n];
-    }
-    let d = g.hop_distances();
-    let l = mean_distance(pair_distance_sum(&d), n);
+    let d = ContractionDistances::new(g);
     let w_total: Real = g.edges().map(|(_, _, w)| w).sum();
-    let cohesion = w_total / (n as Real * l);
-    (0..n)
-        .map(|i| {
-            let (sum, n_c) = contracted_distance_sum(g, &d, i);
-            if n_c == 1 {
-                return 1.0;
-            }
-            let in_closed = closed_neighbourhood(g, i);
-            let w_left: Real = g
-                .edges()
-                .filter(|&(a, b, _)| !in_closed[a] && !in_closed[b])
-                .map(|(_, _, w)| w)
-                .sum();
-            if w_left <= 0.0 {
-                return Real::NEG_INFINITY;
-            }
-            let cohesion_c = w_left / (n_c as Real * mean_distance(sum, n_c));
-            1.0 - cohesion / cohesion_c
-        })
+    (0..g.node_count())
+        .map(|i| d.weighted_importance(g, w_total, i))
         .collect()
 }
 

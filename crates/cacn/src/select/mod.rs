@@ -9,7 +9,7 @@ mod contraction;
 mod degree;
 
 pub use contraction::{
-    contract, contraction_importance, contraction_importance_bruteforce,
+    ContractionDistances, contract, contraction_importance, contraction_importance_bruteforce,
     weighted_contraction_importance,
 };
 pub use degree::strengths;
@@ -53,26 +53,101 @@ const TIE_EPS: Real = 1e-12;
 /// when no node is eligible.
 ///
 /// # Complexity
-/// O(n + m) for `degree` and `random`, O(n³) for the contraction methods.
+/// O(n + m) for `degree` and `random`, O(n·(n + m) + e·n²) for the contraction methods with e
+/// eligible nodes: O(n³) at most.
 pub fn select_key_node<R: rand::Rng + ?Sized>(
     method: KeyNodeMethod,
     g: &Graph,
     eligible: &[bool],
     rng: &mut R,
 ) -> Option<usize> {
+    select_key_node_cached(method, g, eligible, rng, &mut KeyNodeCache::default())
+}
+
+/// What the contraction methods computed for the last collision space they scored: its hop
+/// distances and the importances found so far. Algorithm 1 scores the same collision space
+/// again after each command; a vertical command changes edge weights far more often than it
+/// changes which pairs are edges, and unweighted importance depends on the edges alone, so
+/// the distances and the scores are reused while the topology is unchanged.
+#[derive(Debug, Clone, Default)]
+pub struct KeyNodeCache {
+    /// Sorted neighbour lists of the graph scored, the key of the cache.
+    topology: Vec<Vec<usize>>,
+    distances: Option<ContractionDistances>,
+    /// Unweighted importance of each node, where computed.
+    importance: Vec<Option<Real>>,
+}
+
+impl KeyNodeCache {
+    /// The distances of `g`, from the cache when `g` has the same edges (in local indices) as
+    /// the graph last scored; the cached importances are dropped otherwise.
+    fn distances_of(&mut self, g: &Graph) -> &ContractionDistances {
+        let n = g.node_count();
+        let same = self.distances.is_some()
+            && self.topology.len() == n
+            && (0..n).all(|a| {
+                let cached = &self.topology[a];
+                cached.len() == g.degree(a)
+                    && g.neighbors(a)
+                        .iter()
+                        .all(|&(b, _)| cached.binary_search(&b).is_ok())
+            });
+        if !same {
+            self.topology = (0..n)
+                .map(|a| {
+                    let mut list: Vec<usize> = g.neighbors(a).iter().map(|&(b, _)| b).collect();
+                    list.sort_unstable();
+                    list
+                })
+                .collect();
+            self.distances = Some(ContractionDistances::new(g));
+            self.importance = vec![None; n];
+        }
+        self.distances.as_ref().unwrap_or_else(|| unreachable!())
+    }
+}
+
+/// [`select_key_node`] reusing `cache` for a collision space whose edges have not changed
+/// since the cache last scored it (local indices must denote the same UAVs: the caller keeps
+/// one cache per collision space, or clears it). Gives the same node as
+/// [`select_key_node`].
+pub fn select_key_node_cached<R: rand::Rng + ?Sized>(
+    method: KeyNodeMethod,
+    g: &Graph,
+    eligible: &[bool],
+    rng: &mut R,
+    cache: &mut KeyNodeCache,
+) -> Option<usize> {
     let candidates: Vec<usize> = (0..g.node_count()).filter(|&a| eligible[a]).collect();
     if candidates.is_empty() {
         return None;
     }
     let strength = strengths(g);
-    let score = match method {
+    // Only the candidates are scored: the others are never compared.
+    let mut score = vec![Real::NAN; g.node_count()];
+    match method {
         KeyNodeMethod::Random => {
             return Some(candidates[rng.random_range(0..candidates.len())]);
         }
-        KeyNodeMethod::Degree => strength.clone(),
-        KeyNodeMethod::Contraction => contraction_importance(g),
-        KeyNodeMethod::ContractionWeighted => weighted_contraction_importance(g),
-    };
+        KeyNodeMethod::Degree => score.clone_from(&strength),
+        KeyNodeMethod::Contraction => {
+            cache.distances_of(g);
+            let (Some(d), importance) = (&cache.distances, &mut cache.importance) else {
+                unreachable!()
+            };
+            for &c in &candidates {
+                score[c] = *importance[c].get_or_insert_with(|| d.importance(c));
+            }
+        }
+        KeyNodeMethod::ContractionWeighted => {
+            // Weighted importance depends on the weights, which change with every command.
+            let d = ContractionDistances::new(g);
+            let w_total: Real = g.edges().map(|(_, _, w)| w).sum();
+            for &c in &candidates {
+                score[c] = d.weighted_importance(g, w_total, c);
+            }
+        }
+    }
     let better = |a: usize, b: usize| -> bool {
         // Is a strictly better than b?
         let (sa, sb) = (score[a], score[b]);
@@ -151,6 +226,63 @@ mod tests {
         let p = picks(7);
         for k in 0..4 {
             assert!(p.contains(&k));
+        }
+    }
+}
+
+#[cfg(test)]
+mod cache_properties {
+    use super::*;
+    use proptest::prelude::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// A connected graph on `n` nodes: a path plus extra edges.
+    fn graph(n: usize, extra: &[(usize, usize, u8)]) -> Graph {
+        let mut g = Graph::with_nodes(n);
+        for a in 1..n {
+            g.add_edge(a - 1, a, 0.01);
+        }
+        for &(a, b, w) in extra {
+            g.add_edge(a % n, b % n, f64::from(w) / 100.0);
+        }
+        g
+    }
+
+    proptest! {
+        /// A cache reused over a sequence of graphs, some with the same edges and new weights,
+        /// some with other edges, and shrinking eligibility, picks what a fresh selection
+        /// picks every time.
+        #[test]
+        fn cached_selection_equals_fresh(
+            n in 2usize..14,
+            steps in proptest::collection::vec(
+                (proptest::collection::vec((0usize..14, 0usize..14, 1u8..50), 0..12),
+                 any::<bool>(), any::<u16>()),
+                1..6,
+            ),
+        ) {
+            for method in [KeyNodeMethod::Contraction, KeyNodeMethod::ContractionWeighted] {
+                let mut cache = KeyNodeCache::default();
+                let mut extra = Vec::new();
+                for (more, reweigh, mask) in &steps {
+                    if *reweigh {
+                        // Same edges, other weights.
+                        for e in &mut extra {
+                            let (_, _, w): &mut (usize, usize, u8) = e;
+                            *w = w.wrapping_mul(7) % 50 + 1;
+                        }
+                    } else {
+                        extra.extend(more.iter().copied());
+                    }
+                    let g = graph(n, &extra);
+                    let eligible: Vec<bool> = (0..n).map(|a| mask >> (a % 16) & 1 == 1).collect();
+                    let mut rng = ChaCha8Rng::seed_from_u64(1);
+                    let fresh = select_key_node(method, &g, &eligible, &mut rng);
+                    let cached = select_key_node_cached(method, &g, &eligible, &mut rng, &mut cache);
+                    prop_assert_eq!(fresh, cached);
+                }
+            }
         }
     }
 }
