@@ -206,6 +206,9 @@ fn path_violation(
 /// approach, which a target reached only at t_cpa would not prevent.
 ///
 /// Returns `None` when the sense is blocked by the floor or the ceiling.
+// The airspace (traffic, network, UAVs, parameters) and the question (who, against whom, which
+// sense, when) are all inputs of one computation.
+#[allow(clippy::too_many_arguments)]
 pub fn vertical_command(
     traffic: &Traffic,
     network: &ThreatNetwork,
