@@ -165,6 +165,33 @@ fn check_updates(traffic: &mut Traffic, params: &Params, seed: u64, what: &str) 
             .map(|(j, w)| (j, w.to_bits()))
             .collect();
         assert_eq!(got, expected, "{what}: predicted edges of {k}");
+
+        // Neighbourhood queries: ascending, no repeats, the visit gives the same UAVs, and
+        // every UAV left out cannot come within the reach inside the horizon.
+        let speed_k = Vec3::new(v.x, v.y, 0.0).length();
+        for (reach, horizon) in [(params.dmod_m, params.t_ta_s), (500.0, 0.0), (40.0, 80.0)] {
+            let near = grid.candidates(traffic, k, speed_k, reach, horizon);
+            assert!(
+                near.windows(2).all(|w| w[0] < w[1]),
+                "{what}: candidates sorted"
+            );
+            let mut visited = Vec::new();
+            grid.for_each_candidate(traffic, k, speed_k, reach, horizon, |j| visited.push(j));
+            visited.sort_unstable();
+            assert_eq!(visited, near, "{what}: visit of the candidates of {k}");
+            for j in (0..n).filter(|&j| j != k && traffic.active[j]) {
+                if near.binary_search(&j).is_ok() {
+                    continue;
+                }
+                let flat = |x: Vec3| Vec3::new(x.x, x.y, 0.0);
+                let r = flat(traffic.pos[j] - traffic.pos[k]);
+                let w = flat(traffic.vel[j] - traffic.vel[k]);
+                assert!(
+                    cacn::detect::interval_within(r, w, reach, horizon).is_none(),
+                    "{what}: {j} left out of the candidates of {k} for reach {reach}, horizon {horizon}"
+                );
+            }
+        }
     }
 }
 

@@ -421,8 +421,16 @@ impl UniformGrid {
     /// ⌈radius/cell⌉ of i's, and the loose points. Empty for a point not in a cell.
     pub fn near(&self, i: usize, radius: Real) -> Vec<usize> {
         let mut out = Vec::new();
+        self.for_each_near(i, radius, |j| out.push(j));
+        out.sort_unstable();
+        out
+    }
+
+    /// Calls `f` once for every point of [`Self::near`], in no particular order, without
+    /// collecting or sorting them: for the queries that test each candidate and keep few.
+    pub fn for_each_near(&self, i: usize, radius: Real, mut f: impl FnMut(usize)) {
         if !self.is_indexed(i) {
-            return out;
+            return;
         }
         let ring = (widen(radius.max(0.0)) / self.cell).ceil().max(1.0);
         let ring = if ring < (1u64 << 40) as Real {
@@ -430,12 +438,21 @@ impl UniformGrid {
         } else {
             1 << 40
         };
-        self.for_each_cell_near(i, ring, |m| out.extend(m.iter().map(|&j| j as usize)));
-        out.extend(self.loose.iter().map(|&j| j as usize));
-        out.sort_unstable();
-        out.dedup();
-        out.retain(|&j| j != i);
-        out
+        // Each indexed point lies in one cell; a point made loose after the build may still
+        // be in one too, and is visited with the loose ones only, so none comes twice.
+        let loose = &self.loose;
+        self.for_each_cell_near(i, ring, |m| {
+            for &j in m {
+                if j as usize != i && (loose.is_empty() || loose.binary_search(&j).is_err()) {
+                    f(j as usize);
+                }
+            }
+        });
+        for &j in &self.loose {
+            if j as usize != i {
+                f(j as usize);
+            }
+        }
     }
 }
 
@@ -637,20 +654,23 @@ impl NetworkIndex {
         }
     }
 
-    /// The candidates of UAV `k` (see [`super::ThreatNetwork::candidates`]); `None` when the
-    /// index cannot answer (k not in a cell, or an unbounded radius): then every UAV is one.
-    pub fn candidates(
+    /// The candidates of UAV `k` (see [`super::ThreatNetwork::candidates`]) as a visit in no
+    /// particular order; false (and no call) when the index cannot answer (k not in a cell, or
+    /// an unbounded radius): then every UAV is one.
+    pub fn for_each_candidate(
         &self,
         k: usize,
         speed_k: Real,
         reach_m: Real,
         horizon_s: Real,
-    ) -> Option<Vec<usize>> {
-        if !self.grid.is_indexed(k) {
-            return None;
-        }
+        f: impl FnMut(usize),
+    ) -> bool {
         let radius = reach_m.abs() + horizon_s.max(0.0) * (speed_k.abs() + self.speed_max);
-        radius.is_finite().then(|| self.grid.near(k, radius))
+        if !self.grid.is_indexed(k) || !radius.is_finite() {
+            return false;
+        }
+        self.grid.for_each_near(k, radius, f);
+        true
     }
 }
 

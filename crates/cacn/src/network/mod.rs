@@ -317,15 +317,20 @@ impl ThreatNetwork {
                 index.grid.make_loose(k);
             }
             let speed_k = speed_k.max(index.speed_max);
-            if let Some(mut near) = index.candidates(k, speed_k, params.dmod_m, look) {
+            let mut near = Vec::new();
+            let bounded = index.for_each_candidate(k, speed_k, params.dmod_m, look, |j| {
+                let r = traffic.pos[j] - traffic.pos[k];
+                let v = traffic.vel[j] - traffic.vel[k];
                 // Loose UAVs skip the prefilter: its algebra is for finite values.
-                near.retain(|&j| {
-                    let r = traffic.pos[j] - traffic.pos[k];
-                    let v = traffic.vel[j] - traffic.vel[k];
-                    traffic.active[j]
-                        && (index.is_loose(j)
-                            || may_interact(r, v, params.dmod_m, params.zthr_m, look))
-                });
+                if traffic.active[j]
+                    && (index.is_loose(j) || may_interact(r, v, params.dmod_m, params.zthr_m, look))
+                {
+                    near.push(j);
+                }
+            });
+            if bounded {
+                // The reference's order, which fixes the adjacency order.
+                near.sort_unstable();
                 for j in near {
                     let (a, b) = ordered(k, j);
                     self.insert_pair(traffic, a, b, params);
@@ -351,7 +356,8 @@ impl ThreatNetwork {
     /// the return test, the residual-threat area) cost O(k) instead of O(n).
     ///
     /// # Complexity
-    /// O(k) with the grid for a reach and horizon up to those of the network, O(n) otherwise.
+    /// O(k log k) with the grid for a reach and horizon up to those of the network, O(n)
+    /// otherwise.
     pub fn candidates(
         &self,
         traffic: &Traffic,
@@ -360,20 +366,51 @@ impl ThreatNetwork {
         reach_m: Real,
         horizon_s: Real,
     ) -> Vec<usize> {
-        let near = self
+        let mut out = Vec::new();
+        let sorted =
+            self.for_each_candidate(traffic, k, speed_k, reach_m, horizon_s, |j| out.push(j));
+        if !sorted {
+            out.sort_unstable();
+        }
+        out
+    }
+
+    /// Calls `f` once for each UAV of [`Self::candidates`]; returns whether they came in
+    /// ascending order (they do only when the grid could not bound the query and every UAV
+    /// was visited). For the scans that test each candidate and keep few or whose result does
+    /// not depend on the order: they skip collecting and sorting the candidates.
+    ///
+    /// # Complexity
+    /// O(k) with the grid, O(n) otherwise.
+    pub fn for_each_candidate(
+        &self,
+        traffic: &Traffic,
+        k: usize,
+        speed_k: Real,
+        reach_m: Real,
+        horizon_s: Real,
+        mut f: impl FnMut(usize),
+    ) -> bool {
+        let visited = self
             .index
             .as_ref()
             .filter(|x| x.grid.len() == traffic.len())
-            .and_then(|x| x.candidates(k, speed_k, reach_m, horizon_s));
-        match near {
-            Some(mut near) => {
-                near.retain(|&j| traffic.active[j]);
-                near
-            }
-            None => (0..traffic.len())
-                .filter(|&j| j != k && traffic.active[j])
-                .collect(),
+            .is_some_and(|x| {
+                x.for_each_candidate(k, speed_k, reach_m, horizon_s, |j| {
+                    if traffic.active[j] {
+                        f(j);
+                    }
+                })
+            });
+        if visited {
+            return false;
         }
+        for j in 0..traffic.len() {
+            if j != k && traffic.active[j] {
+                f(j);
+            }
+        }
+        true
     }
 
     /// The edges UAV `k` would have if it flew `vel_k` and levelled off after `level_k_s`
@@ -395,16 +432,8 @@ impl ThreatNetwork {
     ) -> Vec<(usize, Real)> {
         let look = params.t_ta_s.max(params.t_net());
         let bounded = params.edge_rule == EdgeRule::Lookahead;
-        let near = if bounded {
-            let speed_k = horizontal(vel_k).length();
-            self.candidates(traffic, k, speed_k, params.dmod_m, look)
-        } else {
-            (0..traffic.len())
-                .filter(|&j| j != k && traffic.active[j])
-                .collect()
-        };
         let mut out = Vec::new();
-        for j in near {
+        let mut test = |j: usize| {
             let r = traffic.pos[j] - traffic.pos[k];
             let v = traffic.vel[j] - vel_k;
             let loose = self
@@ -412,7 +441,7 @@ impl ThreatNetwork {
                 .as_ref()
                 .is_none_or(|x| x.is_loose(j) || x.is_loose(k));
             if bounded && !loose && !may_interact(r, v, params.dmod_m, params.zthr_m, look) {
-                continue;
+                return;
             }
             let mut intent = traffic.intent(k, j);
             intent.vz_i = vel_k.z;
@@ -423,7 +452,18 @@ impl ThreatNetwork {
             if s.edge {
                 out.push((j, s.weight));
             }
+        };
+        if bounded {
+            let speed_k = horizontal(vel_k).length();
+            self.for_each_candidate(traffic, k, speed_k, params.dmod_m, look, &mut test);
+        } else {
+            for j in 0..traffic.len() {
+                if j != k && traffic.active[j] {
+                    test(j);
+                }
+            }
         }
+        out.sort_unstable_by_key(|&(j, _)| j);
         out
     }
 

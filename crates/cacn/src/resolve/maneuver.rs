@@ -91,14 +91,15 @@ pub fn level_constraints(
 ) -> Vec<LevelConstraint> {
     let radius = params.dmod_m.max(params.separation_m) * params.margin;
     let speed_k = horizontal(traffic.vel[k]).length();
-    let near = network.candidates(traffic, k, speed_k, radius, params.t_net());
     let mut out = Vec::new();
-    for j in near {
+    // The order of the constraints does not matter to their users (sorted by altitude and
+    // UAV, or folded by min and max); they come ascending for readers.
+    network.for_each_candidate(traffic, k, speed_k, radius, params.t_net(), |j| {
         let r = traffic.pos[j] - traffic.pos[k];
         let v = traffic.vel[j] - traffic.vel[k];
         let flat = |x: crate::math::Vec3| crate::math::Vec3::new(x.x, x.y, 0.0);
         let Some((t_in, t_out)) = interval_within(flat(r), flat(v), radius, params.t_net()) else {
-            continue;
+            return;
         };
         let za = predicted_altitude(&uavs[j], traffic.vel[j].z, t_in);
         let zb = predicted_altitude(&uavs[j], traffic.vel[j].z, t_out);
@@ -109,7 +110,8 @@ pub fn level_constraints(
             t_in,
             t_out,
         });
-    }
+    });
+    out.sort_unstable_by_key(|c| c.uav);
     out
 }
 
@@ -307,8 +309,9 @@ pub fn may_return(
     // An alert needs the pair within DMOD horizontally or closing to it within T_TA, so the
     // broad phase's candidates for that reach hold every UAV the return could alert.
     let speed_k = horizontal(vel_k).length();
-    network
-        .candidates(traffic, k, speed_k, params.dmod_m, params.t_ta_s)
-        .into_iter()
-        .all(|j| !traffic.geometry_as(k, vel_k, level_k, j, &th).ta)
+    let mut alert = false;
+    network.for_each_candidate(traffic, k, speed_k, params.dmod_m, params.t_ta_s, |j| {
+        alert = alert || traffic.geometry_as(k, vel_k, level_k, j, &th).ta;
+    });
+    !alert
 }

@@ -149,11 +149,16 @@ impl<'a> StepContext<'a> {
 /// O(c + a²) for c UAVs in the grid cells around k and a in the area; O(n + a²) without the
 /// grid.
 pub fn residual_threat(traffic: &Traffic, network: &ThreatNetwork, k: usize, radius: Real) -> Real {
-    let mut area = network.candidates(traffic, k, 0.0, radius, 0.0);
-    if traffic.active[k] {
+    let within = |i: usize| (traffic.pos[i] - traffic.pos[k]).length() <= radius;
+    let mut area = Vec::new();
+    network.for_each_candidate(traffic, k, 0.0, radius, 0.0, |i| {
+        if within(i) {
+            area.push(i);
+        }
+    });
+    if traffic.active[k] && within(k) {
         area.push(k);
     }
-    area.retain(|&i| (traffic.pos[i] - traffic.pos[k]).length() <= radius);
     area.sort_unstable();
     if area.is_empty() {
         return 0.0;
