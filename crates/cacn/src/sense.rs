@@ -42,7 +42,7 @@ use crate::math::Real;
 use crate::motion::{Uav, VerticalCommand};
 use crate::network::{Graph, ThreatNetwork, Traffic};
 use crate::params::Params;
-use crate::resolve::maneuver::{commanded_velocity, most_urgent_intruder, vertical_command};
+use crate::resolve::maneuver::{Surroundings, commanded_velocity};
 
 /// The three terms of the objective for one sense, before and after normalisation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,13 +92,16 @@ fn predicted_network(
     // k's edges against everyone (new encounters included), found through the broad phase.
     let k_edges = network.predicted_edges(traffic, k, vel_k, level_k, params);
     let mut nodes: Vec<usize> = space.to_vec();
+    let mut local: rustc_hash::FxHashMap<usize, usize> =
+        nodes.iter().enumerate().map(|(at, &u)| (u, at)).collect();
     for &(j, _) in &k_edges {
-        if !nodes.contains(&j) {
+        if let std::collections::hash_map::Entry::Vacant(e) = local.entry(j) {
+            e.insert(nodes.len());
             nodes.push(j);
         }
     }
     let mut g = network.graph.induced(&nodes);
-    let local = |u: usize| nodes.iter().position(|&x| x == u).unwrap_or(0);
+    let local = |u: usize| local.get(&u).copied().unwrap_or(0);
     let lk = local(k);
     g.clear_edges(lk);
     for (j, w) in k_edges {
@@ -162,18 +165,24 @@ pub fn select_sense(
     t: Real,
     params: &Params,
 ) -> SenseDecision {
-    let intruder = most_urgent_intruder(traffic, network, k, params);
+    let around = Surroundings::of(traffic, network, uavs, k, params);
+    select_sense_in(&around, traffic, network, uavs, space, t, params)
+}
+
+/// [`select_sense`] for the key UAV of `around`, its surroundings already found.
+pub fn select_sense_in(
+    around: &Surroundings,
+    traffic: &Traffic,
+    network: &ThreatNetwork,
+    uavs: &[Uav],
+    space: &[usize],
+    t: Real,
+    params: &Params,
+) -> SenseDecision {
+    let k = around.k;
+    let intruder = around.intruder;
     let eval = |sense: Sense| {
-        let planned = vertical_command(
-            traffic,
-            network,
-            uavs,
-            k,
-            intruder.map(|(j, _)| j),
-            sense,
-            t,
-            params,
-        );
+        let planned = around.plan(&uavs[k], sense, t, params);
         let command = planned.map(|p| p.command);
         let (z, r, c) = match &command {
             Some(cmd) => terms(

@@ -132,7 +132,8 @@ impl Graph {
 
     /// The subgraph induced by `nodes` (global indices of `self`), in the order given.
     pub fn induced(&self, nodes: &[usize]) -> Graph {
-        let mut local = std::collections::HashMap::with_capacity(nodes.len());
+        let mut local =
+            rustc_hash::FxHashMap::with_capacity_and_hasher(nodes.len(), Default::default());
         for (k, &a) in nodes.iter().enumerate() {
             local.insert(a, k);
         }

@@ -510,7 +510,8 @@ impl ThreatNetwork {
     /// O(c log c + c log a) for a component of c nodes (and its edges) and a alerts.
     pub fn collision_space_of(&self, a: usize) -> Option<Vec<usize>> {
         let mut comp = vec![a];
-        let mut seen = std::collections::HashSet::from([a]);
+        let mut seen = rustc_hash::FxHashSet::default();
+        seen.insert(a);
         let mut next = 0;
         while next < comp.len() {
             let u = comp[next];

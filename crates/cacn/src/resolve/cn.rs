@@ -4,11 +4,11 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::maneuver::{most_urgent_intruder, vertical_command};
+use super::maneuver::Surroundings;
 use super::{Resolver, StepContext};
 use crate::motion::{Mode, VerticalCommand};
 use crate::select::{KeyNodeCache, KeyNodeMethod, select_key_node_cached};
-use crate::sense::select_sense;
+use crate::sense::select_sense_in;
 
 /// The complex-network resolver with a key-node selection method.
 #[derive(Debug, Clone)]
@@ -79,12 +79,13 @@ impl Resolver for CnResolver {
                 break;
             };
             let k = space[local];
-            let command = keep_sense_command(ctx, k).unwrap_or_else(|| {
-                select_sense(
+            let around = Surroundings::of(ctx.traffic, ctx.network, ctx.uavs, k, ctx.params);
+            let command = keep_sense_command(ctx, &around).unwrap_or_else(|| {
+                select_sense_in(
+                    &around,
                     ctx.traffic,
                     ctx.network,
                     ctx.uavs,
-                    k,
                     &space,
                     ctx.t,
                     ctx.params,
@@ -103,22 +104,10 @@ impl Resolver for CnResolver {
 /// clearly (1 m) less deep into a protected zone: as in TCAS, a sense is reversed only when the
 /// reversal resolves what the current sense cannot. Without
 /// this, a key UAV chosen at consecutive steps flaps between climb and descend.
-fn keep_sense_command(ctx: &StepContext<'_>, k: usize) -> Option<VerticalCommand> {
-    let uav = &ctx.uavs[k];
+fn keep_sense_command(ctx: &StepContext<'_>, around: &Surroundings) -> Option<VerticalCommand> {
+    let uav = &ctx.uavs[around.k];
     let previous = uav.command.filter(|_| uav.mode == Mode::Avoid)?;
-    let intruder = most_urgent_intruder(ctx.traffic, ctx.network, k, ctx.params).map(|(j, _)| j);
-    let plan = |sense| {
-        vertical_command(
-            ctx.traffic,
-            ctx.network,
-            ctx.uavs,
-            k,
-            intruder,
-            sense,
-            ctx.t,
-            ctx.params,
-        )
-    };
+    let plan = |sense| around.plan(uav, sense, ctx.t, ctx.params);
     let kept = plan(previous.sense)?;
     if kept.reachable {
         return Some(kept.command);

@@ -199,65 +199,102 @@ fn path_violation(
         .fold(0.0, Real::max)
 }
 
-/// The vertical command for UAV `k` with sense `s` (spec §6).
-///
-/// The spec's rate is (z* − z_k)/max(t_cpa, Δt). It is kept when it clears every UAV on the
-/// way; otherwise the gentlest faster rate that does, up to the pitch bound. For a head-on
-/// pair the two coincide, but for UAVs converging slowly on near-parallel tracks, or a level
-/// to be crossed before another UAV arrives, the separation is lost long before the closest
-/// approach, which a target reached only at t_cpa would not prevent.
+/// What choosing a key UAV's manoeuvre needs to know of its surroundings, found once per key
+/// UAV: both senses, and the kept-sense test before them, plan against the same traffic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surroundings {
+    /// The key UAV.
+    pub k: usize,
+    /// Its most urgent intruder and their geometry ([`most_urgent_intruder`]).
+    pub intruder: Option<(usize, PairGeometry)>,
+    /// The UAVs its flight-level change must clear ([`level_constraints`]).
+    pub constraints: Vec<LevelConstraint>,
+}
+
+impl Surroundings {
+    /// The surroundings of UAV `k` now.
+    ///
+    /// # Complexity
+    /// O(c) for c UAVs in the grid cells around k.
+    pub fn of(
+        traffic: &Traffic,
+        network: &ThreatNetwork,
+        uavs: &[Uav],
+        k: usize,
+        params: &Params,
+    ) -> Self {
+        Self {
+            k,
+            intruder: most_urgent_intruder(traffic, network, k, params),
+            constraints: level_constraints(traffic, network, uavs, k, params),
+        }
+    }
+
+    /// The vertical command for the key UAV `uav` with sense `sense` (spec §6).
+    ///
+    /// The spec's rate is (z* − z_k)/max(t_cpa, Δt). It is kept when it clears every UAV on
+    /// the way; otherwise the gentlest faster rate that does, up to the pitch bound. For a
+    /// head-on pair the two coincide, but for UAVs converging slowly on near-parallel tracks,
+    /// or a level to be crossed before another UAV arrives, the separation is lost long
+    /// before the closest approach, which a target reached only at t_cpa would not prevent.
+    ///
+    /// Returns `None` when the sense is blocked by the floor or the ceiling.
+    pub fn plan(
+        &self,
+        uav: &Uav,
+        sense: Sense,
+        t: Real,
+        params: &Params,
+    ) -> Option<PlannedCommand> {
+        let constraints = &self.constraints;
+        let z_k = uav.pos.z;
+        let target_z = target_altitude(z_k, sense, constraints, params)?;
+        let gap = params.margin * params.separation_m;
+        let max_rate = uav.speed * params.pitch_max_rad.sin();
+        let t_cpa = self.intruder.map_or(0.0, |(_, g)| g.cpa.t_cpa);
+        let spec_rate = ((target_z - z_k).abs() / t_cpa.max(params.step_s)).clamp(1e-3, max_rate);
+        let faster = [0.125, 0.25, 0.5, 0.75, 1.0]
+            .map(|f| f * max_rate)
+            .into_iter()
+            .filter(|&r| r > spec_rate);
+        let mut best = (Real::INFINITY, spec_rate);
+        for rate in std::iter::once(spec_rate).chain(faster) {
+            let v = path_violation(z_k, target_z, rate, constraints, gap);
+            if v < best.0 - 1e-9 {
+                best = (v, rate);
+            }
+            if v <= 0.0 {
+                break;
+            }
+        }
+        Some(PlannedCommand {
+            command: VerticalCommand {
+                sense,
+                target_z,
+                rate_mps: best.1,
+                intruder: self.intruder.map(|(j, _)| j),
+                issued_at: t,
+            },
+            reachable: best.0 <= 0.0,
+            violation_m: best.0,
+        })
+    }
+}
+
+/// The vertical command for UAV `k` with sense `s` against its most urgent intruder
+/// ([`Surroundings::plan`] of [`Surroundings::of`]).
 ///
 /// Returns `None` when the sense is blocked by the floor or the ceiling.
-// The airspace (traffic, network, UAVs, parameters) and the question (who, against whom, which
-// sense, when) are all inputs of one computation.
-#[allow(clippy::too_many_arguments)]
 pub fn vertical_command(
     traffic: &Traffic,
     network: &ThreatNetwork,
     uavs: &[Uav],
     k: usize,
-    intruder: Option<usize>,
     sense: Sense,
     t: Real,
     params: &Params,
 ) -> Option<PlannedCommand> {
-    let uav = &uavs[k];
-    let constraints = level_constraints(traffic, network, uavs, k, params);
-    let z_k = uav.pos.z;
-    let target_z = target_altitude(z_k, sense, &constraints, params)?;
-    let gap = params.margin * params.separation_m;
-    let max_rate = uav.speed * params.pitch_max_rad.sin();
-    let th = AlertThresholds::from_params(params);
-    let t_cpa = intruder.map_or(0.0, |j| traffic.geometry(k, j, &th).cpa.t_cpa);
-    let spec_rate = ((target_z - z_k).abs() / t_cpa.max(params.step_s)).clamp(1e-3, max_rate);
-    let mut rates = vec![spec_rate];
-    rates.extend(
-        [0.125, 0.25, 0.5, 0.75, 1.0]
-            .map(|f| f * max_rate)
-            .into_iter()
-            .filter(|&r| r > spec_rate),
-    );
-    let mut best = (Real::INFINITY, spec_rate);
-    for &rate in &rates {
-        let v = path_violation(z_k, target_z, rate, &constraints, gap);
-        if v < best.0 - 1e-9 {
-            best = (v, rate);
-        }
-        if v <= 0.0 {
-            break;
-        }
-    }
-    Some(PlannedCommand {
-        command: VerticalCommand {
-            sense,
-            target_z,
-            rate_mps: best.1,
-            intruder,
-            issued_at: t,
-        },
-        reachable: best.0 <= 0.0,
-        violation_m: best.0,
-    })
+    Surroundings::of(traffic, network, uavs, k, params).plan(&uavs[k], sense, t, params)
 }
 
 /// The velocity k would fly under `cmd` once its pitch has settled (for predictions).
