@@ -520,8 +520,9 @@ impl NetworkIndex {
         let mut movers = Vec::with_capacity(grid.cell_count());
         for c in 0..grid.cell_count() {
             let cell = &mut ids[grid.member_range(c)];
-            // Level first by altitude (then index), the others after by index.
-            cell.sort_by(|&a, &b| {
+            // Level first by altitude (then index), the others after by index: a total order,
+            // so an unstable sort gives the one result.
+            cell.sort_unstable_by(|&a, &b| {
                 let (va, vb) = (vel[a as usize].z, vel[b as usize].z);
                 let (la, lb) = (va == 0.0, vb == 0.0);
                 lb.cmp(&la)

@@ -26,6 +26,33 @@ impl Graph {
         g
     }
 
+    /// The graph that [`Self::add_edge`] would build from `edges` added in order, for edges
+    /// given in lexicographic order with a < b and no repeats (as a network build finds
+    /// them): each list is allocated once at its final length and no repeat is searched for.
+    /// Every node's list comes out ascending.
+    ///
+    /// # Panics
+    /// In debug builds, if the edges are not in that order.
+    pub fn from_sorted_edges(
+        n: usize,
+        edges: impl Iterator<Item = (usize, usize, Real)> + Clone,
+    ) -> Self {
+        let mut degree = vec![0usize; n];
+        for (a, b, _) in edges.clone() {
+            degree[a] += 1;
+            degree[b] += 1;
+        }
+        let mut adj: Vec<Vec<(usize, Real)>> = degree.into_iter().map(Vec::with_capacity).collect();
+        let mut last = None;
+        for (a, b, w) in edges {
+            debug_assert!(a < b && last < Some((a, b)), "edges out of order");
+            last = Some((a, b));
+            adj[a].push((b, w));
+            adj[b].push((a, w));
+        }
+        Self { adj }
+    }
+
     /// Adds the edge a–b unless it exists or is a loop.
     pub fn add_edge(&mut self, a: usize, b: usize, w: Real) {
         if a == b || self.adj[a].iter().any(|&(x, _)| x == b) {

@@ -256,9 +256,18 @@ impl ThreatNetwork {
         });
         // The reference's insertion order, which fixes the adjacency order.
         found.sort_unstable_by_key(|&(i, j, _)| (i, j));
-        for (i, j, s) in found {
-            net.insert_status(i, j, s);
-        }
+        net.alerts = found
+            .iter()
+            .filter(|(_, _, s)| s.ta)
+            .map(|&(i, j, _)| (i, j))
+            .collect();
+        net.graph = Graph::from_sorted_edges(
+            n,
+            found
+                .iter()
+                .filter(|(_, _, s)| s.edge)
+                .map(|&(i, j, s)| (i, j, s.weight)),
+        );
         net.index = Some(index);
         net
     }
