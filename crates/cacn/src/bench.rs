@@ -2,13 +2,10 @@
 //! airspace of thousands of UAVs, timed phase by phase, with the broad phase or with the
 //! all-pairs reference.
 //!
-//! A step here is the step of `sim::run` without its trajectory log: every UAV plans its step
-//! ([`Uav::plan_step`]); the threat network and its alerts are built
-//! ([`ThreatNetwork::build_with`]); the resolver commands key UAVs ([`Resolver::resolve`]
-//! through a [`StepContext`]); UAVs clear of their threats start back
-//! ([`may_return`]); everyone moves ([`Uav::advance`]) and the separation monitor records the
-//! step ([`SeparationMonitor::step_with`]). The two runs of a comparison fly the same UAVs,
-//! so they must end in the same state; [`BenchRun::digest`] checks it.
+//! A step here is the step of `sim::run` without its log: the same [`Simulation`], driven
+//! phase by phase and timed between phases (see [`StepTimes`]), so the bench times the
+//! algorithm that `cacn run` flies. The two runs of a comparison fly the same UAVs, so they
+//! must end in the same state; [`BenchRun::digest`] checks it.
 
 use std::hash::{Hash, Hasher};
 use std::time::Instant;
@@ -17,13 +14,12 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::math::{Real, Vec3};
-use crate::metrics::SeparationMonitor;
-use crate::motion::{Mode, Uav};
-use crate::network::{BroadPhase, ThreatNetwork, Traffic};
+use crate::motion::Mode;
+use crate::network::BroadPhase;
 use crate::params::Params;
-use crate::resolve::maneuver::may_return;
-use crate::resolve::{StepContext, UnknownMethod, resolver_by_name};
+use crate::resolve::{UnknownMethod, resolver_by_name};
 use crate::scenario::{Scenario, UavSpec};
+use crate::sim::Simulation;
 
 /// The paper's traffic density (UAVs per km²): its random scenarios put 24 to 48 UAVs in a
 /// circle of about 1 km radius (section 4.2, spec §9), 7.6 to 15.3 per km²; the densest is the
@@ -138,21 +134,24 @@ pub fn airspace(o: &BenchOptions) -> Scenario {
     }
 }
 
-/// Wall time of each phase of one step (s).
+/// Wall time of each phase of one step (s): the phases of [`Simulation`], and the collision
+/// spaces between detection and resolution.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepTimes {
-    /// Guidance: every UAV plans its step.
+    /// Guidance: every UAV plans its step ([`Simulation::plan`]).
     pub plan: Real,
     /// Detection: the threat network and its alerts, found by the broad phase (or all pairs)
-    /// and classified pair by pair in one pass.
+    /// and classified pair by pair in one pass ([`Simulation::detect`]).
     pub detect: Real,
     /// The collision spaces: components of the network that hold an alert.
     pub network: Real,
-    /// Selection and commands: the resolver (key nodes, senses, manoeuvres, re-prediction).
+    /// Selection and commands: holds of returning UAVs in alert, then the resolver (key nodes,
+    /// senses, manoeuvres, re-prediction) ([`Simulation::resolve`]).
     pub resolve: Real,
-    /// The return test of every avoiding UAV.
+    /// The return test of every avoiding UAV, and the returns it decides
+    /// ([`Simulation::returns`]).
     pub returns: Real,
-    /// Motion and the separation monitor.
+    /// Motion and the separation monitor ([`Simulation::advance`]).
     pub advance: Real,
     /// The whole step.
     pub total: Real,
@@ -304,90 +303,50 @@ pub fn run_scenario(
 ) -> Result<BenchRun, UnknownMethod> {
     let mut resolver = resolver_by_name(method, scenario.params.seed)?;
     reset_peak_rss();
-    let params = &scenario.params;
-    let dt = params.step_s;
-    let n = scenario.uavs.len();
-    let mut uavs: Vec<Uav> = (0..n)
-        .map(|i| {
-            let u = &scenario.uavs[i];
-            Uav::new(u.start, u.goal, scenario.speed_of(i), params)
-        })
-        .collect();
-    let mut monitor = SeparationMonitor::new(params.separation_m);
+    let mut sim = Simulation::new(scenario, phase);
     let mut times = Vec::with_capacity(steps);
     let mut cpu_times = Vec::with_capacity(steps);
     let mut load = Vec::with_capacity(steps);
     let mut events = std::collections::hash_map::DefaultHasher::new();
-    let mut t = 0.0;
     for step in 0..steps {
         let (mut st, mut cpu) = (StepTimes::default(), StepTimes::default());
         let mut whole = Clock::start();
         let mut clock = Clock::start();
-        for u in uavs.iter_mut() {
-            u.plan_step(params);
-        }
+        sim.plan();
         (st.plan, cpu.plan) = clock.lap();
 
-        let mut traffic = Traffic::from_uavs(&uavs);
-        let mut network = ThreatNetwork::build_with(&traffic, params, phase);
+        let mut found = sim.detect();
         (st.detect, cpu.detect) = clock.lap();
 
-        let spaces = network.collision_spaces();
+        let spaces = found.network.collision_spaces();
         (st.network, cpu.network) = clock.lap();
         let mut ld = StepLoad {
-            alerts: network.alerts.len(),
-            edges: network.graph.edge_count(),
+            alerts: found.network.alerts.len(),
+            edges: found.network.graph.edge_count(),
             spaces: spaces.len(),
             largest_space: spaces.iter().map(Vec::len).max().unwrap_or(0),
             ..StepLoad::default()
         };
 
-        let mut ctx = StepContext::new(t, params, &mut uavs, &mut traffic, &mut network);
-        resolver.resolve(&mut ctx);
-        let StepContext {
-            commanded,
-            events: step_events,
-            key_nodes,
-            ..
-        } = ctx;
+        sim.resolve(&mut found, resolver.as_mut());
         (st.resolve, cpu.resolve) = clock.lap();
-        ld.key_nodes = key_nodes.len();
+        ld.key_nodes = found.key_nodes.len();
 
-        let mut returning = Vec::new();
-        for k in 0..n {
-            if !commanded[k]
-                && uavs[k].mode == Mode::Avoid
-                && may_return(&traffic, &network, &uavs, k, params)
-            {
-                returning.push(k);
-            }
-        }
-        for &k in &returning {
-            uavs[k].mode = Mode::Return;
-            uavs[k].plan_step(params);
-            traffic.refresh(k, &uavs[k]);
-        }
+        sim.returns(&mut found);
         (st.returns, cpu.returns) = clock.lap();
-        ld.avoiding = uavs.iter().filter(|u| u.mode == Mode::Avoid).count();
+        ld.avoiding = sim.uavs().iter().filter(|u| u.mode == Mode::Avoid).count();
 
-        let from: Vec<Vec3> = uavs.iter().map(|u| u.pos).collect();
-        let was_active: Vec<bool> = uavs.iter().map(Uav::is_active).collect();
-        for u in uavs.iter_mut() {
-            u.advance(t, params);
-        }
-        let to: Vec<Vec3> = uavs.iter().map(|u| u.pos).collect();
-        monitor.step_with(t, dt, &from, &to, &was_active, phase);
+        sim.advance();
         (st.advance, cpu.advance) = clock.lap();
         (st.total, cpu.total) = whole.lap();
 
-        (step, step_events.len(), &key_nodes, &returning).hash(&mut events);
+        (step, found.events.len(), &found.key_nodes, &found.returned).hash(&mut events);
         times.push(st);
         cpu_times.push(cpu);
         load.push(ld);
-        t = (step + 1) as Real * dt;
     }
     let peak = peak_rss_mb();
-    let report = monitor.finish();
+    let (uavs, report) = sim.finish();
     let mut h = std::collections::hash_map::DefaultHasher::new();
     events.finish().hash(&mut h);
     for u in &uavs {
@@ -401,7 +360,7 @@ pub fn run_scenario(
     report.los.len().hash(&mut h);
     Ok(BenchRun {
         phase,
-        uavs: n,
+        uavs: uavs.len(),
         times,
         cpu_times: if thread_cpu_s().is_some() {
             cpu_times
@@ -467,6 +426,43 @@ mod tests {
         let xs: Vec<Real> = (1..=100).map(Real::from).collect();
         assert_eq!(median_p99(&xs), (50.5, 99.0));
         assert_eq!(median_p99(&[3.0, 1.0, 2.0]), (2.0, 3.0));
+    }
+
+    /// The bench flies what `sim::run` flies: the same UAVs avoiding after each step's
+    /// returns, the same key nodes, the same separation.
+    #[test]
+    fn bench_flies_what_run_flies() {
+        let o = BenchOptions {
+            uavs: 150,
+            density_per_km2: 60.0,
+            altitude_m: (500.0, 520.0),
+            ..BenchOptions::default()
+        };
+        let steps = 60;
+        let mut scenario = airspace(&o);
+        scenario.params.max_time_s = steps as Real * scenario.params.step_s;
+        let mut resolver = resolver_by_name(&o.method, o.seed).unwrap();
+        let flown = crate::sim::run(&scenario, resolver.as_mut());
+        let timed = run_scenario(&scenario, steps, &o.method, BroadPhase::Grid).unwrap();
+        assert_eq!(flown.summary.steps, steps);
+        let n = scenario.uavs.len();
+        let avoiding: Vec<usize> = flown.rows[..steps * n]
+            .chunks(n)
+            .map(|rows| rows.iter().filter(|r| r.mode == Mode::Avoid).count())
+            .collect();
+        let timed_avoiding: Vec<usize> = timed.load.iter().map(|l| l.avoiding).collect();
+        assert_eq!(timed_avoiding, avoiding);
+        let key_nodes: usize = timed.load.iter().map(|l| l.key_nodes).sum();
+        assert_eq!(key_nodes, flown.summary.key_node_selections);
+        assert_eq!(timed.los_events, flown.summary.los_events);
+        assert_eq!(timed.min_separation_m, flown.summary.min_separation_m);
+        // The scenario exercises returns and holds, where the two could drift apart.
+        let returns = flown
+            .events
+            .iter()
+            .filter(|e| matches!(e.kind, crate::sim::EventKind::Return { .. }))
+            .count();
+        assert!(returns > 0);
     }
 
     #[test]

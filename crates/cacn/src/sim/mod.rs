@@ -2,6 +2,8 @@
 
 mod record;
 mod run;
+mod step;
 
 pub use record::{Event, EventKind, NetworkSnapshot, RunResult, TrajectoryRow};
 pub use run::run;
+pub use step::{Simulation, Step};

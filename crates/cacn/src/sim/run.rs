@@ -1,22 +1,24 @@
-//! The time loop: guidance, detection, resolution, return, motion, logging.
+//! The time loop and its log: drives [`Simulation`] and records what each step did.
 
 use std::collections::BTreeSet;
 use std::time::Instant;
 
 use super::record::{Event, EventKind, NetworkSnapshot, RunResult, TrajectoryRow};
+use super::step::{Simulation, Step};
 use crate::math::Real;
-use crate::metrics::{SeparationMonitor, Summary};
-use crate::motion::{Mode, Uav};
-use crate::network::{ThreatNetwork, Traffic};
-use crate::resolve::maneuver::may_return;
-use crate::resolve::{Resolver, StepContext};
+use crate::metrics::Summary;
+use crate::motion::Uav;
+use crate::network::BroadPhase;
+use crate::resolve::Resolver;
 use crate::scenario::Scenario;
 
 /// Flies `scenario` with `resolver` until every UAV has arrived or `max_time_s` is reached.
 ///
 /// Each step (spec §7): every UAV plans its step (route, command or return); all pairs are
 /// tested for traffic alerts and the threat network is built; the resolver commands key UAVs;
-/// UAVs clear of their threats start back to their routes; everyone moves by Δt. The run is
+/// UAVs clear of their threats start back to their routes; everyone moves by Δt. The step is
+/// [`Simulation`]'s; this function adds the trajectory rows, events, first-alert snapshot and
+/// summary. The run is
 /// deterministic: the same scenario, resolver and seed give the same result, bit for bit,
 /// except the wall-clock `compute_s`.
 ///
@@ -43,85 +45,64 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
     let params = &scenario.params;
     let n = scenario.uavs.len();
     let dt = params.step_s;
-    let mut uavs: Vec<Uav> = (0..n)
-        .map(|i| {
-            let u = &scenario.uavs[i];
-            Uav::new(u.start, u.goal, scenario.speed_of(i), params)
-        })
-        .collect();
+    let mut sim = Simulation::new(scenario, BroadPhase::Grid);
     let ids: Vec<String> = scenario.uavs.iter().map(|u| u.id.clone()).collect();
     let mut rows = Vec::new();
     let mut events = Vec::new();
-    let mut monitor = SeparationMonitor::new(params.separation_m);
     let mut previous_alerts: BTreeSet<(usize, usize)> = BTreeSet::new();
     let mut first_alert: Option<NetworkSnapshot> = None;
     let mut conflicts = 0usize;
     let mut rtf_samples: Vec<Real> = Vec::new();
     let mut key_node_selections = 0usize;
     let (mut detect_s, mut resolve_s) = (0.0, 0.0);
-    let mut t = 0.0;
-    let mut steps = 0usize;
     let max_steps = (params.max_time_s / dt).ceil() as usize;
+    let th = crate::detect::AlertThresholds::from_params(params);
 
-    while steps < max_steps && uavs.iter().any(Uav::is_active) {
-        for u in uavs.iter_mut() {
-            u.plan_step(params);
-        }
+    while sim.steps() < max_steps && sim.uavs().iter().any(Uav::is_active) {
+        let t = sim.t();
+        sim.plan();
         let clock = Instant::now();
-        let mut traffic = Traffic::from_uavs(&uavs);
-        let mut network = ThreatNetwork::build(&traffic, params);
+        let mut step = sim.detect();
         detect_s += clock.elapsed().as_secs_f64();
 
-        for &pair in network.alerts.difference(&previous_alerts) {
+        for &pair in step.network.alerts.difference(&previous_alerts) {
             conflicts += 1;
             events.push(Event {
                 t,
                 kind: EventKind::Ta { pair },
             });
         }
-        previous_alerts = network.alerts.clone();
+        previous_alerts = step.network.alerts.clone();
         let snapshot_before =
-            (first_alert.is_none() && !network.alerts.is_empty()).then(|| NetworkSnapshot {
+            (first_alert.is_none() && !step.network.alerts.is_empty()).then(|| NetworkSnapshot {
                 t,
-                positions: traffic.pos.clone(),
-                active: traffic.active.clone(),
-                edges: network.graph.edges().collect(),
-                alerts: network.alerts.iter().copied().collect(),
+                positions: step.traffic.pos.clone(),
+                active: step.traffic.active.clone(),
+                edges: step.network.graph.edges().collect(),
+                alerts: step.network.alerts.iter().copied().collect(),
                 collision_space: Vec::new(),
                 key_node: None,
             });
 
         let clock = Instant::now();
-        let mut ctx = StepContext::new(t, params, &mut uavs, &mut traffic, &mut network);
-        hold_returns_in_alert(&mut ctx);
-        resolver.resolve(&mut ctx);
-        let StepContext {
-            commanded,
+        sim.resolve(&mut step, resolver);
+        sim.returns(&mut step);
+        resolve_s += clock.elapsed().as_secs_f64();
+        let Step {
+            traffic,
+            network,
             events: step_events,
             key_nodes,
             rtf_samples: step_rtf,
+            returned,
             ..
-        } = ctx;
-        // UAVs clear of their threats start back to their routes (spec §6).
-        // One at a time, each tested against the returns already decided: two UAVs of a pair
-        // returning together would meet again.
-        for k in 0..n {
-            if commanded[k]
-                || uavs[k].mode != Mode::Avoid
-                || !may_return(&traffic, &network, &uavs, k, params)
-            {
-                continue;
-            }
-            uavs[k].mode = Mode::Return;
-            uavs[k].plan_step(params);
-            traffic.refresh(k, &uavs[k]);
-            network.update_node(&traffic, k, params);
+        } = step;
+        for uav in returned {
             events.push(Event {
                 t,
-                kind: EventKind::Return { uav: k },
+                kind: EventKind::Return { uav },
             });
         }
-        resolve_s += clock.elapsed().as_secs_f64();
 
         if let Some(mut snap) = snapshot_before {
             if let Some(Event {
@@ -148,8 +129,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         events.extend(step_events);
 
         // Log the state at t with the velocity flown from t.
-        let th = crate::detect::AlertThresholds::from_params(params);
-        for (i, u) in uavs.iter().enumerate() {
+        for (i, u) in sim.uavs().iter().enumerate() {
             let approaching = network
                 .graph
                 .neighbors(i)
@@ -164,30 +144,21 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
             });
         }
 
-        let from: Vec<_> = uavs.iter().map(|u| u.pos).collect();
-        let was_active: Vec<bool> = uavs.iter().map(Uav::is_active).collect();
-        for u in uavs.iter_mut() {
-            u.advance(t, params);
+        for i in sim.advance() {
+            events.push(Event {
+                t: sim.uavs()[i].arrived_at.unwrap_or(t + dt),
+                kind: EventKind::Arrived { uav: i },
+            });
         }
-        let to: Vec<_> = uavs.iter().map(|u| u.pos).collect();
-        monitor.step(t, dt, &from, &to, &was_active);
-        for (i, u) in uavs.iter().enumerate() {
-            if was_active[i] && !u.is_active() {
-                events.push(Event {
-                    t: u.arrived_at.unwrap_or(t + dt),
-                    kind: EventKind::Arrived { uav: i },
-                });
-            }
-        }
-        steps += 1;
-        t = steps as Real * dt;
     }
+    let t = sim.t();
+    let steps = sim.steps();
+    let (uavs, report) = sim.finish();
     // The final state, so every trajectory ends where the UAV stopped.
     for (i, u) in uavs.iter().enumerate() {
         rows.push(state_row(t, i, u));
     }
 
-    let report = monitor.finish();
     let s = params.separation_m;
     for ep in &report.los {
         events.push(Event {
@@ -285,24 +256,6 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         events,
         first_alert,
         summary,
-    }
-}
-
-/// A UAV on its way back to the route that runs into an alert stops where it is and holds that
-/// level (spec §6: "unless the return itself would raise a TA, then hold"). The hold is a
-/// command like any other: it is logged, and the resolver may still choose the UAV again.
-fn hold_returns_in_alert(ctx: &mut StepContext<'_>) {
-    for k in 0..ctx.uavs.len() {
-        let uav = &ctx.uavs[k];
-        if uav.mode != Mode::Return || !ctx.network.in_alert(k) {
-            continue;
-        }
-        if let Some(mut cmd) = uav.command {
-            cmd.target_z = uav.pos.z;
-            cmd.issued_at = ctx.t;
-            ctx.command(k, cmd);
-            ctx.commanded[k] = false;
-        }
     }
 }
 
