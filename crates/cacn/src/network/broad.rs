@@ -104,6 +104,16 @@ pub(crate) fn may_interact(r: Vec3, v: Vec3, dmod: Real, zthr: Real, look: Real)
 /// No UAV in this slot.
 const NONE: u32 = u32::MAX;
 
+/// An unsigned key ordered as [`Real::total_cmp`] orders the values.
+fn total_order_key(x: Real) -> u64 {
+    let bits = x.to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | (1 << 63)
+    }
+}
+
 /// A multiplicative hash of cell coordinates: deterministic and a few cycles, where the
 /// standard hasher's DoS resistance buys nothing.
 #[derive(Debug, Clone, Copy, Default)]
@@ -518,27 +528,26 @@ impl NetworkIndex {
         });
         let mut ids = grid.members.clone();
         let mut movers = Vec::with_capacity(grid.cell_count());
+        let mut keyed: Vec<(bool, u64, u32)> = Vec::new();
         for c in 0..grid.cell_count() {
             let cell = &mut ids[grid.member_range(c)];
             // Level first by altitude (then index), the others after by index: a total order,
-            // so an unstable sort gives the one result.
-            cell.sort_unstable_by(|&a, &b| {
-                let (va, vb) = (vel[a as usize].z, vel[b as usize].z);
-                let (la, lb) = (va == 0.0, vb == 0.0);
-                lb.cmp(&la)
-                    .then_with(|| {
-                        if la && lb {
-                            pos[a as usize].z.total_cmp(&pos[b as usize].z)
-                        } else {
-                            std::cmp::Ordering::Equal
-                        }
-                    })
-                    .then(a.cmp(&b))
-            });
-            let level = cell
-                .iter()
-                .take_while(|&&i| vel[i as usize].z == 0.0)
-                .count();
+            // sorted on a precomputed key (the altitude's total-order bits for level UAVs).
+            keyed.clear();
+            keyed.extend(cell.iter().map(|&i| {
+                let mover = vel[i as usize].z != 0.0;
+                let key = if mover {
+                    0
+                } else {
+                    total_order_key(pos[i as usize].z)
+                };
+                (mover, key, i)
+            }));
+            keyed.sort_unstable();
+            for (slot, &(_, _, i)) in cell.iter_mut().zip(&keyed) {
+                *slot = i;
+            }
+            let level = keyed.iter().take_while(|&&(mover, _, _)| !mover).count();
             movers.push((grid.start[c] as usize + level) as u32);
         }
         let packed = ids
@@ -754,6 +763,34 @@ pub fn traffic_alerts_grid(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn total_order_key_orders_as_total_cmp() {
+        let xs = [
+            Real::NEG_INFINITY,
+            -1e300,
+            -1.0,
+            -Real::MIN_POSITIVE,
+            -0.0,
+            0.0,
+            Real::MIN_POSITIVE,
+            1.0,
+            1.0 + Real::EPSILON,
+            500.0,
+            1e300,
+            Real::INFINITY,
+            Real::NAN,
+        ];
+        for &a in &xs {
+            for &b in &xs {
+                assert_eq!(
+                    total_order_key(a).cmp(&total_order_key(b)),
+                    a.total_cmp(&b),
+                    "{a} vs {b}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn grid_lists_every_point_once_in_ascending_order() {
