@@ -72,7 +72,7 @@ use std::collections::BTreeMap;
 use crate::detect::{closest_approach_within, interval_within};
 use crate::math::{Vec3, horizontal};
 use crate::network::BroadPhase;
-use crate::network::broad::{UniformGrid, row_candidates, widen};
+use crate::network::broad::{UniformGrid, close_pairs, widen};
 
 /// One contiguous episode of a pair (a loss of separation or a cylinder violation).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -214,18 +214,13 @@ impl SeparationMonitor {
                 }
             }
             Some((grid, radius)) => {
-                let mut row = Vec::new();
                 let r2max = radius * radius;
-                for i in 0..from.len() {
-                    if !active[i] {
-                        continue;
-                    }
-                    row_candidates(&grid, active, i, &mut row, |j, far| {
-                        far || horizontal(from[j] - from[i]).length_squared() < r2max
-                    });
-                    for &j in &row {
-                        self.visit(i, j, t, dt, from, to, &mut los_end, &mut cyl_end);
-                    }
+                let pairs = close_pairs(&grid, active, |i, j, far| {
+                    far || horizontal(from[j] - from[i]).length_squared() < r2max
+                });
+                for (i, j) in pairs {
+                    let (i, j) = (i as usize, j as usize);
+                    self.visit(i, j, t, dt, from, to, &mut los_end, &mut cyl_end);
                 }
             }
         }
@@ -315,20 +310,14 @@ impl SeparationMonitor {
                         return None;
                     }
                     let mut best = Real::INFINITY;
-                    let mut row = Vec::new();
-                    for i in 0..from.len() {
-                        if !active[i] {
-                            continue;
-                        }
-                        row_candidates(&grid, active, i, &mut row, |j, _| {
-                            horizontal(from[j] - from[i]).length_squared() < radius * radius
-                        });
-                        for &j in &row {
+                    close_pairs(&grid, active, |i, j, _| {
+                        if horizontal(from[j] - from[i]).length_squared() < radius * radius {
                             let r = from[j] - from[i];
                             let v = ((to[j] - to[i]) - r) / dt;
                             best = best.min(closest_approach_within(r, v, dt).0);
                         }
-                    }
+                        false
+                    });
                     if best < probe {
                         break probe;
                     }

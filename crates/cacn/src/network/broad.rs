@@ -684,40 +684,55 @@ impl NetworkIndex {
     }
 }
 
-/// The candidate partners j > i of UAV `i` that pass `keep`, ascending, for a grid whose
-/// cells are at least as wide as the search radius: among the members of the nine cells
-/// around i's with a larger index, and the loose UAVs; for a loose `i`, among
-/// every active UAV after it. `keep(j, far)` is told whether i or j is loose (far or not
-/// finite), for which a prefilter made for finite values must not be trusted.
-pub(crate) fn row_candidates(
+/// Every pair (i, j), i < j, for which `keep(i, j, far)` holds, in lexicographic order, among
+/// the candidate pairs of a grid whose cells are at least as wide as the search radius: the
+/// pairs of points in the same or neighbouring cells (`far` false), and every pair of active
+/// points of which one is loose (`far` true: far out or not finite, where a prefilter made for
+/// finite values must not be trusted). Found cell pair by cell pair (the half stencil), so
+/// only the pairs kept are sorted.
+pub(crate) fn close_pairs(
     grid: &UniformGrid,
     active: &[bool],
-    i: usize,
-    out: &mut Vec<usize>,
-    mut keep: impl FnMut(usize, bool) -> bool,
-) {
-    out.clear();
-    if !grid.is_indexed(i) {
-        out.extend((i + 1..active.len()).filter(|&j| active[j] && keep(j, true)));
-        return;
-    }
-    grid.for_each_cell_near(i, 1, |m| {
-        let from = m.partition_point(|&j| (j as usize) <= i);
-        out.extend(
-            m[from..]
-                .iter()
-                .map(|&j| j as usize)
-                .filter(|&j| keep(j, false)),
-        );
+    mut keep: impl FnMut(usize, usize, bool) -> bool,
+) -> Vec<(u32, u32)> {
+    let mut out = Vec::new();
+    grid.for_each_cell_pair(0..grid.cell_count(), 1, |c, d| {
+        let (mc, md) = (grid.cell_members(c), grid.cell_members(d));
+        if c == d {
+            for (at, &i) in mc.iter().enumerate() {
+                for &j in &mc[at + 1..] {
+                    if keep(i as usize, j as usize, false) {
+                        out.push((i, j));
+                    }
+                }
+            }
+        } else {
+            for &a in mc {
+                for &b in md {
+                    let (i, j) = if a < b { (a, b) } else { (b, a) };
+                    if keep(i as usize, j as usize, false) {
+                        out.push((i, j));
+                    }
+                }
+            }
+        }
     });
-    let lo = grid.loose.partition_point(|&j| (j as usize) <= i);
-    out.extend(
-        grid.loose[lo..]
-            .iter()
-            .map(|&j| j as usize)
-            .filter(|&j| active[j] && keep(j, true)),
-    );
+    let loose = &grid.loose;
+    for &l in loose {
+        for (j, &on) in active.iter().enumerate() {
+            let j32 = j as u32;
+            // A pair of two loose points is met from its smaller one only.
+            if j32 == l || !on || (j32 < l && loose.binary_search(&j32).is_ok()) {
+                continue;
+            }
+            let (i, j) = if j32 < l { (j32, l) } else { (l, j32) };
+            if keep(i as usize, j as usize, true) {
+                out.push((i, j));
+            }
+        }
+    }
     out.sort_unstable();
+    out
 }
 
 /// The unordered pairs `(i, j)`, `i < j`, of active UAVs in traffic alert, in lexicographic
