@@ -40,6 +40,12 @@ enum Command {
     Bench(cmd::bench::Args),
 }
 
+/// mimalloc instead of the system allocator: the step allocates and frees many small lists
+/// (adjacency, candidates, per-UAV predictions), where glibc's malloc spends a tenth of a
+/// 10,000-UAV step (measured with `cacn bench`, see docs/performance.md).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,

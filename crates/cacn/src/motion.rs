@@ -308,7 +308,12 @@ impl Uav {
 
 /// Velocity from speed, heading and pitch (eq. 1).
 pub fn velocity_of(speed: Real, heading: Real, pitch: Real) -> Vec3 {
-    let (sp, cp) = pitch.sin_cos();
+    // Level flight, most of it, skips a sine and cosine: sin(±0) = ±0 and cos(±0) = 1 exactly.
+    let (sp, cp) = if pitch == 0.0 {
+        (pitch, 1.0)
+    } else {
+        pitch.sin_cos()
+    };
     let (sh, ch) = heading.sin_cos();
     Vec3::new(speed * cp * ch, speed * cp * sh, speed * sp)
 }
