@@ -92,12 +92,17 @@ impl VerticalIntent {
     /// The smallest |z_j − z_i| over [a, b]: the profile is piecewise linear with breaks where
     /// a UAV levels off.
     fn min_abs_separation(&self, r_z: Real, a: Real, b: Real) -> Real {
-        let mut ts = vec![a, b];
+        // The interval's ends and the level-off times inside it, in order (no allocation:
+        // this runs for every candidate pair of every network build).
+        let mut buf = [a, b, 0.0, 0.0];
+        let mut len = 2;
         for x in [self.level_i_s, self.level_j_s] {
             if x > a && x < b {
-                ts.push(x);
+                buf[len] = x;
+                len += 1;
             }
         }
+        let ts = &mut buf[..len];
         ts.sort_by(Real::total_cmp);
         let mut best = Real::INFINITY;
         for w in ts.windows(2) {
