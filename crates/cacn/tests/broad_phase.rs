@@ -242,6 +242,46 @@ fn wide_altitude_bands_and_level_pairs_at_the_vertical_threshold() {
 }
 
 #[test]
+fn climbing_and_descending_uavs_against_level_ones_at_the_window_edges() {
+    let p = Params::default();
+    // Level UAVs around a mover, a hair inside, at and beyond ZTHR below and above it, in the
+    // mover's cell and the next: a climber meets only those above it or within ZTHR below,
+    // a descender the mirror; the grid bisects the level UAVs by altitude for that.
+    let mut t = random_traffic(500, 3000.0, 300.0, 10.0, 41);
+    let mut y = 4000.0;
+    for vz in [2.0, -2.0, 1e-12, -1e-12] {
+        t.pos.push(Vec3::new(0.0, y, 500.0));
+        t.vel.push(Vec3::new(10.0, 0.0, vz));
+        t.active.push(true);
+        t.level_s.push(Real::INFINITY);
+        for (k, dz) in [
+            -70.0,
+            -35.000_001,
+            -35.0,
+            -34.999_999,
+            0.0,
+            34.999_999,
+            35.0,
+            35.000_001,
+            70.0,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            for x in [600.0, 1100.0] {
+                t.pos.push(Vec3::new(x, y + k as Real, 500.0 + dz));
+                t.vel.push(Vec3::new(-10.0, 0.0, 0.0));
+                t.active.push(true);
+                t.level_s.push(Real::INFINITY);
+            }
+        }
+        y += 200.0;
+    }
+    check_build(&t, &p, "movers at the window edges");
+    check_updates(&mut t, &p, 42, "movers at the window edges");
+}
+
+#[test]
 fn other_look_aheads_and_thresholds() {
     let cases = [
         Params {

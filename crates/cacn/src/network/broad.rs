@@ -101,6 +101,30 @@ pub(crate) fn may_interact(r: Vec3, v: Vec3, dmod: Real, zthr: Real, look: Real)
     vertical & (inside | soon)
 }
 
+/// Tests the pair of entries `a`, `b` of a build's packed states with [`may_interact`] and
+/// reports it, as (smaller UAV, larger UAV), to `f` if it passes. A function rather than a
+/// closure so that it is inlined into every loop of [`NetworkIndex::candidate_pairs`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn test_pair(
+    packed: &[[Real; 6]],
+    ids: &[u32],
+    a: usize,
+    b: usize,
+    dmod: Real,
+    zthr: Real,
+    look: Real,
+    f: &mut impl FnMut(usize, usize),
+) {
+    let (pa, pb) = (&packed[a], &packed[b]);
+    let r = Vec3::new(pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]);
+    let v = Vec3::new(pb[3] - pa[3], pb[4] - pa[4], pb[5] - pa[5]);
+    if may_interact(r, v, dmod, zthr, look) {
+        let (i, j) = (ids[a] as usize, ids[b] as usize);
+        if i < j { f(i, j) } else { f(j, i) }
+    }
+}
+
 /// No UAV in this slot.
 const NONE: u32 = u32::MAX;
 
@@ -580,8 +604,11 @@ impl NetworkIndex {
     ///
     /// Two level UAVs can only interact within ZTHR of each other vertically (they are not
     /// closing vertically), so for a level UAV only the level UAVs of the other cell within
-    /// that altitude window, swept as both cells are in altitude order, are tested, with the
-    /// non-level ones.
+    /// that altitude window, swept as both cells are in altitude order, are tested. A climbing
+    /// UAV meets a level one only if that one is above it or within ZTHR below (a descending
+    /// one, mirrored), so it is tested against that part of the other cell's level UAVs, found
+    /// by bisection; non-level pairs are all tested. Every window is widened for rounding, so
+    /// it only lets more pairs through to the exact test.
     pub fn candidate_pairs(
         &self,
         cells: std::ops::Range<usize>,
@@ -592,22 +619,25 @@ impl NetworkIndex {
     ) {
         let g = &self.grid;
         let packed = &self.packed;
-        let mut test = |a: usize, b: usize| {
-            let (pa, pb) = (&packed[a], &packed[b]);
-            let r = Vec3::new(pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]);
-            let v = Vec3::new(pb[3] - pa[3], pb[4] - pa[4], pb[5] - pa[5]);
-            if may_interact(r, v, dmod, zthr, look) {
-                let (i, j) = (self.ids[a] as usize, self.ids[b] as usize);
-                if i < j { f(i, j) } else { f(j, i) }
+        let ids = &self.ids;
+        let window = |z: Real| zthr + 1e-9 * (z.abs() + zthr.abs()) + 1e-9;
+        // The level UAVs of `levels` (altitude order) that mover `a` may meet.
+        let reachable = |a: usize, levels: std::ops::Range<usize>| {
+            let (za, vz) = (packed[a][2], packed[a][5]);
+            let w = window(za);
+            let list = &packed[levels.clone()];
+            if vz > 0.0 {
+                levels.start + list.partition_point(|p| p[2] < za - w)..levels.end
+            } else {
+                levels.start..levels.start + list.partition_point(|p| p[2] <= za + w)
             }
         };
-        // The window is widened for rounding: |z_b − z_a| < ZTHR is tested exactly after.
-        let window = |z: Real| zthr + 1e-9 * (z.abs() + zthr.abs()) + 1e-9;
         g.for_each_cell_pair(cells, self.ring, |c, d| {
             let rc = g.member_range(c);
             let rd = g.member_range(d);
             let (mc, md) = (self.movers[c] as usize, self.movers[d] as usize);
-            // The window [z − w, z + w] slides up d's level UAVs as a climbs c's.
+            // Level with level: the window [z − w, z + w] slides up d's level UAVs as a
+            // climbs c's.
             let (mut lo, mut hi) = (rd.start, rd.start);
             for a in rc.start..mc {
                 let za = packed[a][2];
@@ -616,7 +646,7 @@ impl NetworkIndex {
                     // Level pairs of one cell: forward in altitude from a.
                     let mut b = a + 1;
                     while b < md && packed[b][2] <= za + w {
-                        test(a, b);
+                        test_pair(packed, ids, a, b, dmod, zthr, look, &mut f);
                         b += 1;
                     }
                 } else {
@@ -628,19 +658,27 @@ impl NetworkIndex {
                         hi += 1;
                     }
                     for b in lo..hi {
-                        test(a, b);
+                        test_pair(packed, ids, a, b, dmod, zthr, look, &mut f);
                     }
                 }
-                for b in md..rd.end {
-                    test(a, b);
+            }
+            // Movers of c with the level UAVs of d they may meet, and with d's movers (the
+            // later ones of their own cell).
+            for a in mc..rc.end {
+                for b in reachable(a, rd.start..md) {
+                    test_pair(packed, ids, a, b, dmod, zthr, look, &mut f);
+                }
+                let from = if c == d { a + 1 } else { md };
+                for b in from..rd.end {
+                    test_pair(packed, ids, a, b, dmod, zthr, look, &mut f);
                 }
             }
-            // Non-level UAVs against everyone of the other cell, or the later non-level ones
-            // of their own (the level ones of their own met them above).
-            for a in mc..rc.end {
-                let from = if c == d { a + 1 } else { rd.start };
-                for b in from..rd.end {
-                    test(a, b);
+            // Movers of d with the level UAVs of c (within one cell, met above).
+            if c != d {
+                for b in md..rd.end {
+                    for a in reachable(b, rc.start..mc) {
+                        test_pair(packed, ids, a, b, dmod, zthr, look, &mut f);
+                    }
                 }
             }
         });
