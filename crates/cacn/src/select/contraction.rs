@@ -103,9 +103,9 @@ impl ContractionDistances {
     /// paper's rule ("d' = d − 1 when i lies on a shortest path") is that of contracting a
     /// single edge and undercounts the shortcut of a full contraction.
     ///
-    /// Each row is summed over every q (a branch-free loop the compiler vectorises), then the
-    /// few q of N[i] are taken out again; the sums are exact integers, so the result is the
-    /// same as summing over the outside pairs alone.
+    /// Each row is summed over every q > p (a branch-free loop over two contiguous slices),
+    /// then the few q of N[i] are taken out again; the sums are exact integers, so the result
+    /// is the same as summing over the outside pairs alone.
     pub fn contracted_sum(&self, i: usize) -> (u64, usize) {
         let n = self.n;
         let closed = self.closed(i);
@@ -114,28 +114,39 @@ impl ContractionDistances {
         // as those terms are subtracted again with the same value.
         let via: Vec<u32> = row_i.iter().map(|&x| x.saturating_sub(2)).collect();
         let inside: Vec<usize> = (0..n).filter(|&q| closed[q]).collect();
-        let mut merged: u64 = 0;
-        let mut ordered: u64 = 0;
+        // A row's terms are hop counts below n: its sum fits a u32 for n < 65,536.
+        let narrow = n < 65_536;
+        let mut sum: u64 = 0;
         for p in 0..n {
             if closed[p] {
                 continue;
             }
-            merged += (row_i[p] - 1) as u64;
+            // From the merged node to p.
+            sum += (row_i[p] - 1) as u64;
             let row_p = &self.d[p * n..(p + 1) * n];
             let dpi = row_i[p];
-            let all: u64 = row_p
-                .iter()
-                .zip(&via)
-                .map(|(&dpq, &v)| dpq.min(dpi + v) as u64)
-                .sum();
+            let (later, via_later) = (&row_p[p + 1..], &via[p + 1..]);
+            let all: u64 = if narrow {
+                later
+                    .iter()
+                    .zip(via_later)
+                    .map(|(&dpq, &v)| dpq.min(dpi + v))
+                    .sum::<u32>() as u64
+            } else {
+                later
+                    .iter()
+                    .zip(via_later)
+                    .map(|(&dpq, &v)| dpq.min(dpi + v) as u64)
+                    .sum()
+            };
             let taken: u64 = inside
                 .iter()
+                .filter(|&&q| q > p)
                 .map(|&q| row_p[q].min(dpi + via[q]) as u64)
                 .sum();
-            // The q = p term is min(0, ·) = 0.
-            ordered += all - taken;
+            sum += all - taken;
         }
-        (merged + ordered / 2, n - inside.len() + 1)
+        (sum, n - inside.len() + 1)
     }
 
     /// IM(u_i) = 1 − (n − k_i)·l(G*u_i) / (n·l(G)) (eq. 14, unweighted cohesion).
