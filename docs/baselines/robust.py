@@ -22,7 +22,8 @@ for r in rows:
 
 
 def fmt(x):
-    return f"{x:.2f}".rstrip("0").rstrip(".") if isinstance(x, float) else str(x)
+    # round(...) + 0.0 turns a negative zero (a sum of -0.0003 s rounding to -0.00) into 0
+    return f"{round(x, 2) + 0.0:.2f}".rstrip("0").rstrip(".") if isinstance(x, float) else str(x)
 
 
 for title, f in [
