@@ -30,11 +30,9 @@
 //! from where the UAV is (BlueSky resumes navigation direct to the active waypoint), so the
 //! lateral offset is not flown back to the original line.
 //!
-//! Motion support: `Uav::plan_step` points the heading at the goal every step. Until the
-//! motion model carries a track of its own, this resolver holds each avoiding UAV's track and
-//! applies it again at the start of every step, before it resolves. Detection made before the
-//! resolver (the simulator's count of traffic-alert episodes) therefore sees the goal heading,
-//! not the held track.
+//! Motion support: the held track is the UAV's `track_override`, which `Uav::plan_step` flies
+//! instead of the heading to the goal while the UAV avoids, so detection at the next step (and
+//! the simulator's count of traffic-alert episodes) sees the track actually flown.
 
 use super::mvp::{
     ConflictSet, MIN_CORRECTION_M, correction_command, responsibility, vertical_corrections,
