@@ -488,3 +488,79 @@ proptest! {
         check_monitor(random_traffic(n, side, band, vmax, seed), 4, dmod, "property monitor");
     }
 }
+
+/// The resolver's neighbourhood scans through the grid (level constraints, the return test,
+/// the residual-threat area, the predicted edges) give what scanning every UAV gives, on UAVs
+/// in the middle of their manoeuvres.
+#[test]
+fn resolver_scans_through_the_grid_equal_full_scans() {
+    use cacn::bench::{BenchOptions, airspace};
+    use cacn::motion::Mode;
+    use cacn::resolve::maneuver::{level_constraints, may_return};
+    use cacn::resolve::{residual_threat, resolver_by_name};
+    use cacn::sim::Simulation;
+
+    let scenario = airspace(&BenchOptions {
+        uavs: 600,
+        density_per_km2: 40.0,
+        seed: 7,
+        ..BenchOptions::default()
+    });
+    let p = &scenario.params;
+    let mut resolver = resolver_by_name("contraction", 1).unwrap();
+    let mut sim = Simulation::new(&scenario, BroadPhase::Grid);
+    let mut checked = 0;
+    for _ in 0..12 {
+        sim.plan();
+        let mut step = sim.detect();
+        sim.resolve(&mut step, resolver.as_mut());
+        let reference = ThreatNetwork::build_with(&step.traffic, p, BroadPhase::AllPairs);
+        // Commands update the network node by node; it holds the rebuilt one's edges and
+        // alerts (in another adjacency order).
+        let edge_set = |net: &ThreatNetwork| {
+            let mut e: Vec<(usize, usize, u64)> = net
+                .graph
+                .edges()
+                .map(|(a, b, w)| (a.min(b), a.max(b), w.to_bits()))
+                .collect();
+            e.sort_unstable();
+            e
+        };
+        assert_eq!(
+            edge_set(&step.network),
+            edge_set(&reference),
+            "edges after commands"
+        );
+        assert_eq!(
+            step.network.alerts, reference.alerts,
+            "alerts after commands"
+        );
+        let uavs = sim.uavs();
+        for k in 0..uavs.len() {
+            if !step.traffic.active[k] {
+                continue;
+            }
+            assert_eq!(
+                level_constraints(&step.traffic, &step.network, uavs, k, p),
+                level_constraints(&step.traffic, &reference, uavs, k, p),
+                "level constraints of {k}"
+            );
+            assert_eq!(
+                residual_threat(&step.traffic, &step.network, k, p.rtf_radius()).to_bits(),
+                residual_threat(&step.traffic, &reference, k, p.rtf_radius()).to_bits(),
+                "residual threat around {k}"
+            );
+            if uavs[k].mode == Mode::Avoid {
+                checked += 1;
+                assert_eq!(
+                    may_return(&step.traffic, &step.network, uavs, k, p),
+                    may_return(&step.traffic, &reference, uavs, k, p),
+                    "return test of {k}"
+                );
+            }
+        }
+        sim.returns(&mut step);
+        sim.advance();
+    }
+    assert!(checked > 100, "only {checked} return tests");
+}

@@ -286,6 +286,27 @@ impl ThreatNetwork {
         }
     }
 
+    /// Whether the pair (j, k) may be in traffic alert, or be an edge, within `look` seconds,
+    /// with relative position `r` and velocity `v`: the broad phase's necessary test
+    /// ([`broad`]'s prefilter, with rounding slack that only lets pairs through), or true when
+    /// that test does not apply (no grid, or j or k far out or not finite). For the scans that
+    /// classify a UAV's candidates exactly: a false here saves the classification.
+    pub fn may_interact(
+        &self,
+        j: usize,
+        k: usize,
+        r: Vec3,
+        v: Vec3,
+        look: Real,
+        params: &Params,
+    ) -> bool {
+        let far = self
+            .index
+            .as_ref()
+            .is_none_or(|x| x.is_loose(j) || x.is_loose(k));
+        far || may_interact(r, v, params.dmod_m, params.zthr_m, look)
+    }
+
     /// The broad-phase grid the network was built with, if any.
     pub fn grid(&self) -> Option<&UniformGrid> {
         self.index.as_ref().map(|x| &x.grid)
@@ -445,11 +466,8 @@ impl ThreatNetwork {
         let mut test = |j: usize| {
             let r = traffic.pos[j] - traffic.pos[k];
             let v = traffic.vel[j] - vel_k;
-            let loose = self
-                .index
-                .as_ref()
-                .is_none_or(|x| x.is_loose(j) || x.is_loose(k));
-            if bounded && !loose && !may_interact(r, v, params.dmod_m, params.zthr_m, look) {
+            // Under the literal eq. 9 rule there is no grid, and every pair is classified.
+            if !self.may_interact(j, k, r, v, look, params) {
                 return;
             }
             let mut intent = traffic.intent(k, j);

@@ -348,7 +348,12 @@ pub fn may_return(
     let speed_k = horizontal(vel_k).length();
     let mut alert = false;
     network.for_each_candidate(traffic, k, speed_k, params.dmod_m, params.t_ta_s, |j| {
-        alert = alert || traffic.geometry_as(k, vel_k, level_k, j, &th).ta;
+        if alert {
+            return;
+        }
+        let (r, v) = (traffic.pos[j] - traffic.pos[k], traffic.vel[j] - vel_k);
+        alert = network.may_interact(j, k, r, v, params.t_ta_s, params)
+            && traffic.geometry_as(k, vel_k, level_k, j, &th).ta;
     });
     !alert
 }
