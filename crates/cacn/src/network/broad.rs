@@ -128,6 +128,14 @@ fn test_pair(
 /// No UAV in this slot.
 const NONE: u32 = u32::MAX;
 
+/// ⌊q⌋ for a finite q within ±2⁶³: `q.floor() as i64` without the libm call that baseline
+/// x86-64 makes of `floor` (no SSE4.1 rounding instruction), for the grid's cell coordinates.
+#[inline]
+fn floor_to_i64(q: Real) -> i64 {
+    let t = q as i64;
+    t - i64::from((t as Real) > q)
+}
+
 /// An unsigned key ordered as [`Real::total_cmp`] orders the values.
 fn total_order_key(x: Real) -> u64 {
     let bits = x.to_bits();
@@ -251,7 +259,7 @@ impl UniformGrid {
         let mut keys: Vec<(u32, i64, i64)> = Vec::with_capacity(pts.len());
         let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
         for (i, x, y) in pts {
-            let (cx, cy) = ((x / cell).floor() as i64, (y / cell).floor() as i64);
+            let (cx, cy) = (floor_to_i64(x / cell), floor_to_i64(y / cell));
             xmin = xmin.min(cx);
             xmax = xmax.max(cx);
             ymin = ymin.min(cy);
@@ -816,6 +824,28 @@ pub fn traffic_alerts_grid(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_to_i64_is_floor() {
+        for q in [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.999_999_999,
+            -2.000_000_001,
+            1e9,
+            -1e9,
+            7e8 + 0.5,
+            -7e8 - 0.5,
+            1e-300,
+            -1e-300,
+        ] {
+            assert_eq!(floor_to_i64(q), q.floor() as i64, "{q}");
+        }
+    }
 
     #[test]
     fn total_order_key_orders_as_total_cmp() {

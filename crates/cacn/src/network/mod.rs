@@ -255,7 +255,7 @@ impl ThreatNetwork {
             }
         });
         // The reference's insertion order, which fixes the adjacency order.
-        found.sort_unstable_by_key(|&(i, j, _)| (i, j));
+        sort_pairs(&mut found, n);
         net.alerts = found
             .iter()
             .filter(|(_, _, s)| s.ta)
@@ -584,6 +584,29 @@ impl ThreatNetwork {
             .any(|&(b, _)| self.alerts.contains(&ordered(k, b)));
         debug_assert_eq!(found, self.alerts.iter().any(|&(a, b)| a == k || b == k));
         found
+    }
+}
+
+/// Sorts the pairs (i, j, ·) of a build lexicographically: a counting sort on i over the `n`
+/// UAVs, then each UAV's few pairs by j (the pairs are unique).
+fn sort_pairs<T: Copy>(pairs: &mut Vec<(usize, usize, T)>, n: usize) {
+    let mut start = vec![0usize; n + 1];
+    for &(i, _, _) in pairs.iter() {
+        start[i + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut sorted: Vec<Option<(usize, usize, T)>> = vec![None; pairs.len()];
+    for &p in pairs.iter() {
+        sorted[fill[p.0]] = Some(p);
+        fill[p.0] += 1;
+    }
+    pairs.clear();
+    pairs.extend(sorted.into_iter().flatten());
+    for i in 0..n {
+        pairs[start[i]..start[i + 1]].sort_unstable_by_key(|&(_, j, _)| j);
     }
 }
 
