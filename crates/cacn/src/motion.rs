@@ -212,12 +212,12 @@ impl Uav {
     /// pitch-rate limit of eq. 19 and by the floor and ceiling.
     pub fn pitch_for(&self, vz: Real, params: &Params) -> Real {
         let max = params.pitch_max_rad;
-        let mut pitch = (vz / self.speed).clamp(-1.0, 1.0).asin().clamp(-max, max);
+        let mut pitch = asin_or_zero((vz / self.speed).clamp(-1.0, 1.0)).clamp(-max, max);
         let dp = params.pitch_step_max();
         pitch = pitch.clamp(self.pitch_flown - dp, self.pitch_flown + dp);
         // Floor and ceiling take precedence over the rate limit: never leave the band.
         let dt = params.step_s;
-        let z_next = self.pos.z + self.speed * pitch.sin() * dt;
+        let z_next = self.pos.z + self.speed * sin_or_zero(pitch) * dt;
         if z_next < params.min_altitude_m {
             let vz_max_down = (params.min_altitude_m - self.pos.z) / dt;
             pitch = (vz_max_down / self.speed)
@@ -253,6 +253,10 @@ impl Uav {
 
     /// Nominal guidance: straight at the goal in 3D.
     fn nominal_vz(&self, to_goal: Vec3, dist_h: Real) -> Real {
+        // A level route (most of them) needs no libm: atan2(±0, x ≥ 0) = ±0 = sin(±0).
+        if to_goal.z == 0.0 && dist_h >= 0.0 {
+            return self.speed * to_goal.z;
+        }
         let pitch = to_goal.z.atan2(dist_h);
         self.speed * pitch.sin()
     }
@@ -304,6 +308,16 @@ impl Uav {
             .clamp(params.min_altitude_m, params.max_altitude_m);
         self.path_length += step.length();
     }
+}
+
+/// asin(x), without the libm call at ±0, where it is ±0 exactly: level flight is most of it.
+fn asin_or_zero(x: Real) -> Real {
+    if x == 0.0 { x } else { x.asin() }
+}
+
+/// sin(x), without the libm call at ±0, where it is ±0 exactly.
+fn sin_or_zero(x: Real) -> Real {
+    if x == 0.0 { x } else { x.sin() }
 }
 
 /// Velocity from speed, heading and pitch (eq. 1).
