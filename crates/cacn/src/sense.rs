@@ -76,6 +76,16 @@ pub struct SenseDecision {
     pub evaluations: [SenseEvaluation; 2],
 }
 
+/// The UAVs a sense is chosen among and scored on (eq. 15-17): usually a collision space.
+#[derive(Debug, Clone, Copy)]
+pub struct SpaceView<'a> {
+    /// The UAVs, in the order their local indices follow.
+    pub members: &'a [usize],
+    /// The threat network induced on `members` (`ThreatNetwork::graph.induced(members)`),
+    /// when the caller has it already; the predictions then start from it.
+    pub graph: Option<&'a Graph>,
+}
+
 /// The predicted network after key UAV `k` flies `cmd`: the collision space's edges without
 /// k's, plus k's edges recomputed against every active UAV (new encounters included).
 fn predicted_network(
@@ -83,7 +93,7 @@ fn predicted_network(
     network: &ThreatNetwork,
     uavs: &[Uav],
     k: usize,
-    space: &[usize],
+    space: &SpaceView<'_>,
     cmd: &VerticalCommand,
     params: &Params,
 ) -> Graph {
@@ -91,7 +101,8 @@ fn predicted_network(
     let level_k = (cmd.target_z - uavs[k].pos.z).abs() / cmd.rate_mps;
     // k's edges against everyone (new encounters included), found through the broad phase.
     let k_edges = network.predicted_edges(traffic, k, vel_k, level_k, params);
-    let mut nodes: Vec<usize> = space.to_vec();
+    let members = space.members;
+    let mut nodes: Vec<usize> = members.to_vec();
     let mut local: rustc_hash::FxHashMap<usize, usize> =
         nodes.iter().enumerate().map(|(at, &u)| (u, at)).collect();
     for &(j, _) in &k_edges {
@@ -100,7 +111,29 @@ fn predicted_network(
             nodes.push(j);
         }
     }
-    let mut g = network.graph.induced(&nodes);
+    // The new encounters of k are outside the space; when none of them has an edge into it
+    // (always so for a collision space, a connected component), the graph induced on both is
+    // the space's graph beside the one induced on them.
+    let extras = &nodes[members.len()..];
+    let apart = || {
+        extras.iter().all(|&j| {
+            network
+                .graph
+                .neighbors(j)
+                .iter()
+                .all(|&(b, _)| local.get(&b).is_none_or(|&at| at >= members.len()))
+        })
+    };
+    let mut g = match space.graph {
+        Some(sg) if sg.node_count() == members.len() && apart() => {
+            let mut g = sg.clone();
+            if !extras.is_empty() {
+                g.append_disjoint(&network.graph.induced(extras));
+            }
+            g
+        }
+        _ => network.graph.induced(&nodes),
+    };
     let local = |u: usize| local.get(&u).copied().unwrap_or(0);
     let lk = local(k);
     g.clear_edges(lk);
@@ -166,7 +199,11 @@ pub fn select_sense(
     params: &Params,
 ) -> SenseDecision {
     let around = Surroundings::of(traffic, network, uavs, k, params);
-    select_sense_in(&around, traffic, network, uavs, space, t, params)
+    let view = SpaceView {
+        members: space,
+        graph: None,
+    };
+    select_sense_in(&around, traffic, network, uavs, &view, t, params)
 }
 
 /// [`select_sense`] for the key UAV of `around`, its surroundings already found.
@@ -175,7 +212,7 @@ pub fn select_sense_in(
     traffic: &Traffic,
     network: &ThreatNetwork,
     uavs: &[Uav],
-    space: &[usize],
+    space: &SpaceView<'_>,
     t: Real,
     params: &Params,
 ) -> SenseDecision {
@@ -189,7 +226,7 @@ pub fn select_sense_in(
                 &predicted_network(traffic, network, uavs, k, space, cmd, params),
                 traffic,
                 k,
-                space,
+                space.members,
                 sense,
             ),
             None => (Real::INFINITY, Real::INFINITY, Real::INFINITY),

@@ -496,8 +496,9 @@ proptest! {
 fn resolver_scans_through_the_grid_equal_full_scans() {
     use cacn::bench::{BenchOptions, airspace};
     use cacn::motion::Mode;
-    use cacn::resolve::maneuver::{level_constraints, may_return};
+    use cacn::resolve::maneuver::{Surroundings, level_constraints, may_return};
     use cacn::resolve::{residual_threat, resolver_by_name};
+    use cacn::sense::{SpaceView, select_sense, select_sense_in};
     use cacn::sim::Simulation;
 
     let scenario = airspace(&BenchOptions {
@@ -509,10 +510,35 @@ fn resolver_scans_through_the_grid_equal_full_scans() {
     let p = &scenario.params;
     let mut resolver = resolver_by_name("contraction", 1).unwrap();
     let mut sim = Simulation::new(&scenario, BroadPhase::Grid);
-    let mut checked = 0;
+    let (mut checked, mut senses) = (0, 0);
     for _ in 0..12 {
         sim.plan();
         let mut step = sim.detect();
+        // Sense selection starting from the space's graph decides as from scratch.
+        for space in step.network.collision_spaces() {
+            let graph = step.network.graph.induced(&space);
+            for &k in space.iter().take(3) {
+                let around = Surroundings::of(&step.traffic, &step.network, sim.uavs(), k, p);
+                let view = SpaceView {
+                    members: &space,
+                    graph: Some(&graph),
+                };
+                assert_eq!(
+                    select_sense_in(
+                        &around,
+                        &step.traffic,
+                        &step.network,
+                        sim.uavs(),
+                        &view,
+                        0.0,
+                        p
+                    ),
+                    select_sense(&step.traffic, &step.network, sim.uavs(), k, &space, 0.0, p),
+                    "sense of {k}"
+                );
+                senses += 1;
+            }
+        }
         sim.resolve(&mut step, resolver.as_mut());
         let reference = ThreatNetwork::build_with(&step.traffic, p, BroadPhase::AllPairs);
         // Commands update the network node by node; it holds the rebuilt one's edges and
@@ -563,4 +589,5 @@ fn resolver_scans_through_the_grid_equal_full_scans() {
         sim.advance();
     }
     assert!(checked > 100, "only {checked} return tests");
+    assert!(senses > 50, "only {senses} sense selections");
 }

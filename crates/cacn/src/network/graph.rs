@@ -62,6 +62,19 @@ impl Graph {
         self.adj[b].push((a, w));
     }
 
+    /// Appends the nodes and edges of `other` after this graph's nodes (node a of `other`
+    /// becomes node n + a), with no edge between the two: the graph induced on the nodes of
+    /// both when no edge joins them, built without a second pass over the first.
+    pub fn append_disjoint(&mut self, other: &Graph) {
+        let offset = self.adj.len();
+        self.adj.extend(
+            other
+                .adj
+                .iter()
+                .map(|list| list.iter().map(|&(b, w)| (b + offset, w)).collect()),
+        );
+    }
+
     /// Removes every edge of `a`.
     pub fn clear_edges(&mut self, a: usize) {
         for (b, _) in std::mem::take(&mut self.adj[a]) {

@@ -8,7 +8,7 @@ use super::maneuver::Surroundings;
 use super::{Resolver, StepContext};
 use crate::motion::{Mode, VerticalCommand};
 use crate::select::{KeyNodeCache, KeyNodeMethod, select_key_node_cached};
-use crate::sense::select_sense_in;
+use crate::sense::{SpaceView, select_sense_in};
 
 /// The complex-network resolver with a key-node selection method.
 #[derive(Debug, Clone)]
@@ -86,7 +86,10 @@ impl Resolver for CnResolver {
                     ctx.traffic,
                     ctx.network,
                     ctx.uavs,
-                    &space,
+                    &SpaceView {
+                        members: &space,
+                        graph: Some(&graph),
+                    },
                     ctx.t,
                     ctx.params,
                 )
