@@ -470,26 +470,85 @@ impl UniformGrid {
 
     /// Calls `f` once for every point of [`Self::near`], in no particular order, without
     /// collecting or sorting them: for the queries that test each candidate and keep few.
-    pub fn for_each_near(&self, i: usize, radius: Real, mut f: impl FnMut(usize)) {
+    pub fn for_each_near(&self, i: usize, radius: Real, f: impl FnMut(usize)) {
+        self.visit_near(i, None, radius, f);
+    }
+
+    /// [`Self::for_each_near`] for point `i` lying at `at` (its position in the build): cells
+    /// of the ring whose rectangle lies farther than `radius` from `at` are skipped, so a
+    /// radius a little over one cell does not cost the 25 cells of a second ring.
+    pub fn for_each_near_point(
+        &self,
+        i: usize,
+        at: (Real, Real),
+        radius: Real,
+        f: impl FnMut(usize),
+    ) {
+        self.visit_near(i, Some(at), radius, f);
+    }
+
+    fn visit_near(
+        &self,
+        i: usize,
+        at: Option<(Real, Real)>,
+        radius: Real,
+        mut f: impl FnMut(usize),
+    ) {
         if !self.is_indexed(i) {
             return;
         }
-        let ring = (widen(radius.max(0.0)) / self.cell).ceil().max(1.0);
+        let reach = widen(radius.max(0.0)) / self.cell;
+        let ring = reach.ceil().max(1.0);
         let ring = if ring < (1u64 << 40) as Real {
             ring as i64
         } else {
             1 << 40
         };
+        // In cell units, as the cells were assigned (⌊x/cell⌋): a member q of cell c has
+        // c ≤ q/cell < c + 1, so its distance from `at` is at least the gap to that rectangle.
+        // The gap test is widened for rounding, so it only keeps more cells.
+        let own = self.coords[self.slot[i] as usize];
+        let keep = |c: (i64, i64)| match at {
+            None => true,
+            Some((x, y)) => {
+                let gap = |cell: i64, q: Real| {
+                    let lo = cell as Real;
+                    (lo - q).max(q - (lo + 1.0)).max(0.0)
+                };
+                let (gx, gy) = (gap(c.0, x / self.cell), gap(c.1, y / self.cell));
+                let limit = reach * (1.0 + 1e-9) + 1e-9;
+                gx * gx + gy * gy <= limit * limit || !(gx.is_finite() && gy.is_finite())
+            }
+        };
         // Each indexed point lies in one cell; a point made loose after the build may still
         // be in one too, and is visited with the loose ones only, so none comes twice.
         let loose = &self.loose;
-        self.for_each_cell_near(i, ring, |m| {
+        let mut visit = |m: &[u32]| {
             for &j in m {
                 if j as usize != i && (loose.is_empty() || loose.binary_search(&j).is_err()) {
                     f(j as usize);
                 }
             }
-        });
+        };
+        let side = 2 * ring as i128 + 1;
+        if side * side > self.coords.len() as i128 {
+            for (c, &xy) in self.coords.iter().enumerate() {
+                if (xy.0 - own.0).abs() <= ring && (xy.1 - own.1).abs() <= ring && keep(xy) {
+                    visit(self.cell_members(c));
+                }
+            }
+        } else {
+            for dy in -ring..=ring {
+                for dx in -ring..=ring {
+                    let xy = (own.0.wrapping_add(dx), own.1.wrapping_add(dy));
+                    if keep(xy)
+                        && let Some(c) = self.cell_id(xy.0, xy.1)
+                    {
+                        visit(self.cell_members(c));
+                    }
+                }
+            }
+        }
         for &j in &self.loose {
             if j as usize != i {
                 f(j as usize);
@@ -710,12 +769,13 @@ impl NetworkIndex {
         }
     }
 
-    /// The candidates of UAV `k` (see [`super::ThreatNetwork::candidates`]) as a visit in no
-    /// particular order; false (and no call) when the index cannot answer (k not in a cell, or
+    /// The candidates of UAV `k`, at `at` (its position in the build; see
+    /// [`super::ThreatNetwork::candidates`]) as a visit in no particular order; false (and no call) when the index cannot answer (k not in a cell, or
     /// an unbounded radius): then every UAV is one.
     pub fn for_each_candidate(
         &self,
         k: usize,
+        at: Vec3,
         speed_k: Real,
         reach_m: Real,
         horizon_s: Real,
@@ -725,7 +785,7 @@ impl NetworkIndex {
         if !self.grid.is_indexed(k) || !radius.is_finite() {
             return false;
         }
-        self.grid.for_each_near(k, radius, f);
+        self.grid.for_each_near_point(k, (at.x, at.y), radius, f);
         true
     }
 }
@@ -824,6 +884,39 @@ pub fn traffic_alerts_grid(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn point_queries_keep_every_point_within_the_radius() {
+        // Points on and around cell borders (cells of 100 m), some exactly on them; radii a
+        // little over one and two cells, and under one.
+        let mut pts = Vec::new();
+        for ix in -3..=3 {
+            for iy in -3..=3 {
+                for (ox, oy) in [(0.0, 0.0), (1e-9, -1e-9), (50.0, 99.999_999), (-0.5, 0.5)] {
+                    pts.push((ix as Real * 100.0 + ox, iy as Real * 100.0 + oy));
+                }
+            }
+        }
+        let g = UniformGrid::new(pts.len(), 100.0, |i| Some(pts[i]));
+        for radius in [30.0, 99.999, 100.0, 100.001, 103.5, 150.0, 200.0, 250.0] {
+            for i in 0..pts.len() {
+                let mut got = Vec::new();
+                g.for_each_near_point(i, pts[i], radius, |j| got.push(j));
+                got.sort_unstable();
+                let full = g.near(i, radius);
+                assert!(got.iter().all(|j| full.binary_search(j).is_ok()));
+                for (j, p) in pts.iter().enumerate() {
+                    let d = (p.0 - pts[i].0).hypot(p.1 - pts[i].1);
+                    if j != i && d <= radius {
+                        assert!(
+                            got.binary_search(&j).is_ok(),
+                            "{j} at {d} from {i}, r {radius}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn floor_to_i64_is_floor() {

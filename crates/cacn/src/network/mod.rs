@@ -348,7 +348,8 @@ impl ThreatNetwork {
             }
             let speed_k = speed_k.max(index.speed_max);
             let mut near = Vec::new();
-            let bounded = index.for_each_candidate(k, speed_k, params.dmod_m, look, |j| {
+            let at = traffic.pos[k];
+            let bounded = index.for_each_candidate(k, at, speed_k, params.dmod_m, look, |j| {
                 let r = traffic.pos[j] - traffic.pos[k];
                 let v = traffic.vel[j] - traffic.vel[k];
                 // Loose UAVs skip the prefilter: its algebra is for finite values.
@@ -426,7 +427,7 @@ impl ThreatNetwork {
             .as_ref()
             .filter(|x| x.grid.len() == traffic.len())
             .is_some_and(|x| {
-                x.for_each_candidate(k, speed_k, reach_m, horizon_s, |j| {
+                x.for_each_candidate(k, traffic.pos[k], speed_k, reach_m, horizon_s, |j| {
                     if traffic.active[j] {
                         f(j);
                     }
