@@ -591,3 +591,24 @@ fn resolver_scans_through_the_grid_equal_full_scans() {
     assert!(checked > 100, "only {checked} return tests");
     assert!(senses > 50, "only {senses} sense selections");
 }
+
+/// The network build in parallel (several rayon threads, at least 2,048 active UAVs) gives the
+/// serial build's network, adjacency order included, and the all-pairs reference's.
+#[test]
+fn parallel_build_equals_serial_and_reference() {
+    let p = Params::default();
+    let t = random_traffic(4000, 12_000.0, 300.0, 10.0, 51);
+    let build_in = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| ThreatNetwork::build(&t, &p))
+    };
+    let serial = build_in(1);
+    let parallel = build_in(2);
+    let reference = ThreatNetwork::build_with(&t, &p, BroadPhase::AllPairs);
+    assert!(serial.graph.edge_count() > 1000, "a busy airspace");
+    assert_same(&parallel, &serial, "parallel against serial");
+    assert_same(&parallel, &reference, "parallel against all pairs");
+}
