@@ -315,24 +315,24 @@ pub fn run_scenario(
         sim.plan();
         (st.plan, cpu.plan) = clock.lap();
 
-        let mut found = sim.detect();
+        let mut state = sim.detect();
         (st.detect, cpu.detect) = clock.lap();
 
-        let spaces = found.network.collision_spaces();
+        let spaces = state.network.collision_spaces();
         (st.network, cpu.network) = clock.lap();
         let mut ld = StepLoad {
-            alerts: found.network.alerts.len(),
-            edges: found.network.graph.edge_count(),
+            alerts: state.network.alerts.len(),
+            edges: state.network.graph.edge_count(),
             spaces: spaces.len(),
             largest_space: spaces.iter().map(Vec::len).max().unwrap_or(0),
             ..StepLoad::default()
         };
 
-        sim.resolve(&mut found, resolver.as_mut());
+        sim.resolve(&mut state, resolver.as_mut());
         (st.resolve, cpu.resolve) = clock.lap();
-        ld.key_nodes = found.key_nodes.len();
+        ld.key_nodes = state.key_nodes.len();
 
-        sim.returns(&mut found);
+        sim.returns(&mut state);
         (st.returns, cpu.returns) = clock.lap();
         ld.avoiding = sim.uavs().iter().filter(|u| u.mode == Mode::Avoid).count();
 
@@ -340,7 +340,7 @@ pub fn run_scenario(
         (st.advance, cpu.advance) = clock.lap();
         (st.total, cpu.total) = whole.lap();
 
-        (step, found.events.len(), &found.key_nodes, &found.returned).hash(&mut events);
+        (step, state.events.len(), &state.key_nodes, &state.returned).hash(&mut events);
         times.push(st);
         cpu_times.push(cpu);
         load.push(ld);

@@ -72,7 +72,7 @@ use std::collections::BTreeMap;
 use crate::detect::{closest_approach_within, interval_within};
 use crate::math::{Vec3, horizontal};
 use crate::network::BroadPhase;
-use crate::network::broad::{UniformGrid, close_pairs, widen};
+use crate::network::broad::{UniformGrid, close_pairs, for_each_close_pair, widen};
 
 /// One contiguous episode of a pair (a loss of separation or a cylinder violation).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -310,13 +310,12 @@ impl SeparationMonitor {
                         return None;
                     }
                     let mut best = Real::INFINITY;
-                    close_pairs(&grid, active, |i, j, _| {
+                    for_each_close_pair(&grid, active, |i, j, _| {
                         if horizontal(from[j] - from[i]).length_squared() < radius * radius {
                             let r = from[j] - from[i];
                             let v = ((to[j] - to[i]) - r) / dt;
                             best = best.min(closest_approach_within(r, v, dt).0);
                         }
-                        false
                     });
                     if best < probe {
                         break probe;

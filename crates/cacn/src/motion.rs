@@ -253,7 +253,8 @@ impl Uav {
 
     /// Nominal guidance: straight at the goal in 3D.
     fn nominal_vz(&self, to_goal: Vec3, dist_h: Real) -> Real {
-        // A level route (most of them) needs no libm: atan2(±0, x ≥ 0) = ±0 = sin(±0).
+        // A level route (most of them) needs no libm: atan2(±0, x) = ±0 = sin(±0) for x ≥ +0,
+        // and `dist_h`, a length, is never −0.
         if to_goal.z == 0.0 && dist_h >= 0.0 {
             return self.speed * to_goal.z;
         }

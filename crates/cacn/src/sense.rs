@@ -126,6 +126,10 @@ fn predicted_network(
     };
     let mut g = match space.graph {
         Some(sg) if sg.node_count() == members.len() && apart() => {
+            debug_assert!(
+                *sg == network.graph.induced(members),
+                "SpaceView::graph is not the network induced on its members"
+            );
             let mut g = sg.clone();
             if !extras.is_empty() {
                 g.append_disjoint(&network.graph.induced(extras));

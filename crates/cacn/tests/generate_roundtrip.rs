@@ -61,15 +61,24 @@ fn generator() -> impl Strategy<Value = Generator> {
                 ..Default::default()
             })
         }),
-        (1..5_usize, 1..6_usize, 30.0..150.0_f64, 50.0..400.0_f64).prop_map(|(f, n, a, s)| {
-            Generator::Streams(Streams {
-                flows: f,
-                per_flow: n,
-                angle_deg: a,
-                spacing_m: s,
-                ..Default::default()
+        // Flows that wrap round onto one another (k·angle near a multiple of 360°) start on
+        // top of each other: `cacn generate` rejects them, so they are not valid scenarios.
+        (1..5_usize, 1..6_usize, 30.0..150.0_f64, 50.0..400.0_f64)
+            .prop_filter("flows wrap onto each other", |&(f, _, a, _)| {
+                (1..f).all(|k| {
+                    let turn = (k as f64 * a).rem_euclid(360.0);
+                    (5.0..355.0).contains(&turn)
+                })
             })
-        }),
+            .prop_map(|(f, n, a, s)| {
+                Generator::Streams(Streams {
+                    flows: f,
+                    per_flow: n,
+                    angle_deg: a,
+                    spacing_m: s,
+                    ..Default::default()
+                })
+            }),
         (1..6_usize, 1..6_usize, 100.0..500.0_f64).prop_map(|(r, c, s)| {
             Generator::Grid(Grid {
                 rows: r,

@@ -769,9 +769,10 @@ impl NetworkIndex {
         }
     }
 
-    /// The candidates of UAV `k`, at `at` (its position in the build; see
-    /// [`super::ThreatNetwork::candidates`]) as a visit in no particular order; false (and no call) when the index cannot answer (k not in a cell, or
-    /// an unbounded radius): then every UAV is one.
+    /// Calls `f` for every candidate of UAV `k` (see [`super::ThreatNetwork::candidates`]), in
+    /// no particular order, and returns true; returns false without calling `f` when the index
+    /// cannot answer (k not in a cell, or an unbounded radius): then every UAV is one. `at`
+    /// must be k's position at the build: cells are skipped by their distance from it.
     pub fn for_each_candidate(
         &self,
         k: usize,
@@ -791,34 +792,46 @@ impl NetworkIndex {
 }
 
 /// Every pair (i, j), i < j, for which `keep(i, j, far)` holds, in lexicographic order, among
-/// the candidate pairs of a grid whose cells are at least as wide as the search radius: the
-/// pairs of points in the same or neighbouring cells (`far` false), and every pair of active
-/// points of which one is loose (`far` true: far out or not finite, where a prefilter made for
-/// finite values must not be trusted). Found cell pair by cell pair (the half stencil), so
-/// only the pairs kept are sorted.
+/// the candidate pairs of a grid whose cells are at least as wide as the search radius (see
+/// [`for_each_close_pair`]). Only the pairs kept are sorted.
 pub(crate) fn close_pairs(
     grid: &UniformGrid,
     active: &[bool],
     mut keep: impl FnMut(usize, usize, bool) -> bool,
 ) -> Vec<(u32, u32)> {
     let mut out = Vec::new();
+    for_each_close_pair(grid, active, |i, j, far| {
+        if keep(i, j, far) {
+            out.push((i as u32, j as u32));
+        }
+    });
+    out.sort_unstable();
+    out
+}
+
+/// Calls `f(i, j, far)`, i < j, once for every candidate pair of a grid whose cells are at
+/// least as wide as the search radius, in no particular order: the pairs of points in the same
+/// or neighbouring cells (`far` false), and every pair of active points of which one is loose
+/// (`far` true: far out or not finite, where a prefilter made for finite values must not be
+/// trusted). Found cell pair by cell pair (the half stencil).
+pub(crate) fn for_each_close_pair(
+    grid: &UniformGrid,
+    active: &[bool],
+    mut f: impl FnMut(usize, usize, bool),
+) {
     grid.for_each_cell_pair(0..grid.cell_count(), 1, |c, d| {
         let (mc, md) = (grid.cell_members(c), grid.cell_members(d));
         if c == d {
             for (at, &i) in mc.iter().enumerate() {
                 for &j in &mc[at + 1..] {
-                    if keep(i as usize, j as usize, false) {
-                        out.push((i, j));
-                    }
+                    f(i as usize, j as usize, false);
                 }
             }
         } else {
             for &a in mc {
                 for &b in md {
                     let (i, j) = if a < b { (a, b) } else { (b, a) };
-                    if keep(i as usize, j as usize, false) {
-                        out.push((i, j));
-                    }
+                    f(i as usize, j as usize, false);
                 }
             }
         }
@@ -832,13 +845,9 @@ pub(crate) fn close_pairs(
                 continue;
             }
             let (i, j) = if j32 < l { (j32, l) } else { (l, j32) };
-            if keep(i as usize, j as usize, true) {
-                out.push((i, j));
-            }
+            f(i as usize, j as usize, true);
         }
     }
-    out.sort_unstable();
-    out
 }
 
 /// The unordered pairs `(i, j)`, `i < j`, of active UAVs in traffic alert, in lexicographic

@@ -193,7 +193,8 @@ impl ThreatNetwork {
     ///
     /// Pairs are classified by [`pair_status`] and inserted in lexicographic order whatever
     /// the phase, so both give identical networks. With more than one rayon thread and at
-    /// least 2048 active UAVs, the rows are classified in parallel, then inserted in order.
+    /// least 2048 active UAVs, blocks of cells are classified in parallel; the pairs found are
+    /// then put in lexicographic order (a counting sort) and the graph built in one pass.
     ///
     /// # Complexity
     /// `Grid`: O(n·k); `AllPairs`: O(n²) time. O(n + m) space.
@@ -291,7 +292,7 @@ impl ThreatNetwork {
     /// ([`broad`]'s prefilter, with rounding slack that only lets pairs through), or true when
     /// that test does not apply (no grid, or j or k far out or not finite). For the scans that
     /// classify a UAV's candidates exactly: a false here saves the classification.
-    pub fn may_interact(
+    pub fn pair_may_interact(
         &self,
         j: usize,
         k: usize,
@@ -381,7 +382,8 @@ impl ThreatNetwork {
     /// `k` within `horizon_s` seconds, when k's horizontal speed is at most `speed_k` and no
     /// other UAV flies faster than the fastest did at the build: a superset, for the caller to
     /// test exactly. Without a grid (or when it cannot bound the query), every active UAV but
-    /// k.
+    /// k. The positions in `traffic` must be those the network was built from (UAVs move
+    /// only between builds): the grid skips cells by their distance from k's position.
     ///
     /// This is what lets the resolver's per-key-node scans (level constraints, predictions,
     /// the return test, the residual-threat area) cost O(k) instead of O(n).
@@ -398,18 +400,14 @@ impl ThreatNetwork {
         horizon_s: Real,
     ) -> Vec<usize> {
         let mut out = Vec::new();
-        let sorted =
-            self.for_each_candidate(traffic, k, speed_k, reach_m, horizon_s, |j| out.push(j));
-        if !sorted {
-            out.sort_unstable();
-        }
+        self.for_each_candidate(traffic, k, speed_k, reach_m, horizon_s, |j| out.push(j));
+        out.sort_unstable();
         out
     }
 
-    /// Calls `f` once for each UAV of [`Self::candidates`]; returns whether they came in
-    /// ascending order (they do only when the grid could not bound the query and every UAV
-    /// was visited). For the scans that test each candidate and keep few or whose result does
-    /// not depend on the order: they skip collecting and sorting the candidates.
+    /// Calls `f` once for each UAV of [`Self::candidates`], in no particular order: for the
+    /// scans that test each candidate and keep few, or whose result does not depend on the
+    /// order, so they skip collecting and sorting the candidates.
     ///
     /// # Complexity
     /// O(k) with the grid, O(n) otherwise.
@@ -421,7 +419,7 @@ impl ThreatNetwork {
         reach_m: Real,
         horizon_s: Real,
         mut f: impl FnMut(usize),
-    ) -> bool {
+    ) {
         let visited = self
             .index
             .as_ref()
@@ -433,15 +431,13 @@ impl ThreatNetwork {
                     }
                 })
             });
-        if visited {
-            return false;
-        }
-        for j in 0..traffic.len() {
-            if j != k && traffic.active[j] {
-                f(j);
+        if !visited {
+            for j in 0..traffic.len() {
+                if j != k && traffic.active[j] {
+                    f(j);
+                }
             }
         }
-        true
     }
 
     /// The edges UAV `k` would have if it flew `vel_k` and levelled off after `level_k_s`
@@ -467,8 +463,8 @@ impl ThreatNetwork {
         let mut test = |j: usize| {
             let r = traffic.pos[j] - traffic.pos[k];
             let v = traffic.vel[j] - vel_k;
-            // Under the literal eq. 9 rule there is no grid, and every pair is classified.
-            if !self.may_interact(j, k, r, v, look, params) {
+            // Under the literal eq. 9 rule every pair is classified.
+            if bounded && !self.pair_may_interact(j, k, r, v, look, params) {
                 return;
             }
             let mut intent = traffic.intent(k, j);

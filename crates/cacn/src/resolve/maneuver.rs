@@ -81,7 +81,8 @@ pub fn predicted_altitude(u: &Uav, vz: Real, t: Real) -> Real {
 /// that of testing every UAV.
 ///
 /// # Complexity
-/// O(c) for c UAVs in the grid cells around k; O(n) for a network built without the grid.
+/// O(c + m log m) for c UAVs in the grid cells around k and m constraints; O(n + m log m) for a
+/// network built without the grid.
 pub fn level_constraints(
     traffic: &Traffic,
     network: &ThreatNetwork,
@@ -215,7 +216,7 @@ impl Surroundings {
     /// The surroundings of UAV `k` now.
     ///
     /// # Complexity
-    /// O(c) for c UAVs in the grid cells around k.
+    /// O(c + m log m) for c UAVs in the grid cells around k and m constraints.
     pub fn of(
         traffic: &Traffic,
         network: &ThreatNetwork,
@@ -352,7 +353,7 @@ pub fn may_return(
             return;
         }
         let (r, v) = (traffic.pos[j] - traffic.pos[k], traffic.vel[j] - vel_k);
-        alert = network.may_interact(j, k, r, v, params.t_ta_s, params)
+        alert = network.pair_may_interact(j, k, r, v, params.t_ta_s, params)
             && traffic.geometry_as(k, vel_k, level_k, j, &th).ta;
     });
     !alert

@@ -25,6 +25,9 @@ pub struct ContractionDistances {
 impl ContractionDistances {
     /// The distances of `g` by one breadth-first search per node.
     ///
+    /// `g` must be connected, as a collision space is: the update rule adds distances, and an
+    /// unreachable pair (kept as `u32::MAX`) would overflow them. Checked in debug builds.
+    ///
     /// # Complexity
     /// O(n·(n + m)) time, O(n²) space.
     pub fn new(g: &Graph) -> Self {
@@ -49,6 +52,7 @@ impl ContractionDistances {
                 }
             }
         }
+        debug_assert!(!d.contains(&u32::MAX), "a disconnected graph");
         let pair_sum = (0..n)
             .map(|p| {
                 d[p * n + p + 1..(p + 1) * n]

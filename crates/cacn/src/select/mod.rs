@@ -64,7 +64,7 @@ pub fn select_key_node<R: rand::Rng + ?Sized>(
     select_key_node_cached(method, g, eligible, rng, &mut KeyNodeCache::default())
 }
 
-/// What the contraction methods computed for the last collision space they scored: its hop
+/// What unweighted contraction computed for the last collision space it scored: its hop
 /// distances and the importances found so far. Algorithm 1 scores the same collision space
 /// again after each command; a vertical command changes edge weights far more often than it
 /// changes which pairs are edges, and unweighted importance depends on the edges alone, so
@@ -79,9 +79,9 @@ pub struct KeyNodeCache {
 }
 
 impl KeyNodeCache {
-    /// The distances of `g`, from the cache when `g` has the same edges (in local indices) as
-    /// the graph last scored; the cached importances are dropped otherwise.
-    fn distances_of(&mut self, g: &Graph) -> &ContractionDistances {
+    /// The distances of `g` and the importances found so far, from the cache when `g` has the
+    /// same edges (in local indices) as the graph last scored; computed afresh otherwise.
+    fn scores_of(&mut self, g: &Graph) -> (&ContractionDistances, &mut Vec<Option<Real>>) {
         let n = g.node_count();
         let same = self.distances.is_some()
             && self.topology.len() == n
@@ -100,10 +100,15 @@ impl KeyNodeCache {
                     list
                 })
                 .collect();
-            self.distances = Some(ContractionDistances::new(g));
             self.importance = vec![None; n];
         }
-        self.distances.as_ref().unwrap_or_else(|| unreachable!())
+        if !same {
+            self.distances = Some(ContractionDistances::new(g));
+        }
+        let distances = self
+            .distances
+            .get_or_insert_with(|| ContractionDistances::new(g));
+        (distances, &mut self.importance)
     }
 }
 
@@ -131,10 +136,7 @@ pub fn select_key_node_cached<R: rand::Rng + ?Sized>(
         }
         KeyNodeMethod::Degree => score.clone_from(&strength),
         KeyNodeMethod::Contraction => {
-            cache.distances_of(g);
-            let (Some(d), importance) = (&cache.distances, &mut cache.importance) else {
-                unreachable!()
-            };
+            let (d, importance) = cache.scores_of(g);
             for &c in &candidates {
                 score[c] = *importance[c].get_or_insert_with(|| d.importance(c));
             }

@@ -14,13 +14,13 @@ use crate::scenario::Scenario;
 
 /// Flies `scenario` with `resolver` until every UAV has arrived or `max_time_s` is reached.
 ///
-/// Each step (spec §7): every UAV plans its step (route, command or return); all pairs are
-/// tested for traffic alerts and the threat network is built; the resolver commands key UAVs;
-/// UAVs clear of their threats start back to their routes; everyone moves by Δt. The step is
+/// Each step (spec §7): every UAV plans its step (route, command or return); every pair that
+/// the broad phase cannot rule out is tested for traffic alerts and the threat network is
+/// built (the same network as testing all pairs); the resolver commands key UAVs; UAVs clear of
+/// their threats start back to their routes; everyone moves by Δt. The step is
 /// [`Simulation`]'s; this function adds the trajectory rows, events, first-alert snapshot and
-/// summary. The run is
-/// deterministic: the same scenario, resolver and seed give the same result, bit for bit,
-/// except the wall-clock `compute_s`.
+/// summary. The run is deterministic: the same scenario, resolver and seed give the same
+/// result, bit for bit, except the wall-clock `compute_s`.
 ///
 /// # Examples
 /// ```
