@@ -10,15 +10,12 @@
 use std::hash::{Hash, Hasher};
 use std::time::Instant;
 
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-
-use crate::math::{Real, Vec3};
+use crate::generate::{RandomAirspace, random_airspace};
+use crate::math::Real;
 use crate::motion::Mode;
 use crate::network::BroadPhase;
-use crate::params::Params;
 use crate::resolve::{UnknownMethod, resolver_by_name};
-use crate::scenario::{Scenario, UavSpec};
+use crate::scenario::Scenario;
 use crate::sim::Simulation;
 
 /// The paper's traffic density (UAVs per km²): its random scenarios put 24 to 48 UAVs in a
@@ -61,77 +58,23 @@ impl Default for BenchOptions {
 
 /// Random airspace: `uavs` UAVs start uniformly in a square of √(uavs/density) km side,
 /// centred on the origin, at least 1.5 separations apart, at uniform altitudes of the band,
-/// each on a level straight route of 20 km in a uniformly random heading, at `speed_mps`.
-/// The same layout as [`crate::generate::random_airspace`], drawn in O(n) through a grid so
-/// that a hundred thousand UAVs take a fraction of a second.
+/// each on a level straight route of 20 km in a uniformly random heading, at `speed_mps`:
+/// [`crate::generate::random_airspace`] with the bench's route length and speed.
 pub fn airspace(o: &BenchOptions) -> Scenario {
-    let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
-    rng.set_stream(0x6265_6e63_685f_6169);
-    let params = Params {
-        speed_mps: o.speed_mps,
+    let mut s = random_airspace(&RandomAirspace {
+        n: o.uavs,
+        density_per_km2: o.density_per_km2,
+        route_m: 20_000.0,
+        altitude_m: o.altitude_m,
         seed: o.seed,
-        ..Params::default()
-    };
-    let gap = params.separation_m * 1.5;
-    let side = if o.density_per_km2 > 0.0 {
-        1000.0 * (o.uavs as Real / o.density_per_km2).sqrt()
-    } else {
-        0.0
-    };
-    let half = side / 2.0;
-    let (lo, hi) = o.altitude_m;
-    let cell = gap.max(1e-9);
-    let mut taken: std::collections::HashMap<(i64, i64), Vec<Vec3>> = Default::default();
-    let mut uavs = Vec::with_capacity(o.uavs);
-    let mut tries = 0usize;
-    while uavs.len() < o.uavs && tries < 20 * o.uavs + 1000 {
-        tries += 1;
-        let x = if half > 0.0 {
-            rng.random_range(-half..half)
-        } else {
-            0.0
-        };
-        let y = if half > 0.0 {
-            rng.random_range(-half..half)
-        } else {
-            0.0
-        };
-        let z = if hi > lo {
-            rng.random_range(lo..hi)
-        } else {
-            lo
-        };
-        let heading: Real = rng.random_range(0.0..std::f64::consts::TAU);
-        let start = Vec3::new(x, y, z);
-        let (cx, cy) = ((x / cell).floor() as i64, (y / cell).floor() as i64);
-        let close = (-1..=1).any(|dx| {
-            (-1..=1).any(|dy| {
-                taken
-                    .get(&(cx + dx, cy + dy))
-                    .is_some_and(|v| v.iter().any(|&p| (p - start).length() < gap))
-            })
-        });
-        if close {
-            continue;
-        }
-        taken.entry((cx, cy)).or_default().push(start);
-        let goal = start + Vec3::new(heading.cos(), heading.sin(), 0.0) * 20_000.0;
-        uavs.push(UavSpec {
-            id: format!("UAV{}", uavs.len() + 1),
-            start,
-            goal,
-            speed_mps: None,
-        });
-    }
-    Scenario {
-        name: Some(format!(
-            "bench-n{}-d{:.1}-s{}",
-            o.uavs, o.density_per_km2, o.seed
-        )),
-        params,
-        uavs,
-        ..Scenario::default()
-    }
+    });
+    s.name = Some(format!(
+        "bench-n{}-d{:.1}-s{}",
+        o.uavs, o.density_per_km2, o.seed
+    ));
+    s.params.speed_mps = o.speed_mps;
+    s.params.seed = o.seed;
+    s
 }
 
 /// Wall time of each phase of one step (s): the phases of [`Simulation`], and the collision

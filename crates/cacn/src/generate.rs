@@ -36,6 +36,47 @@ fn spec(id: String, start: Vec3, goal: Vec3) -> UavSpec {
     }
 }
 
+/// Points drawn so far, filed in a grid of cells `gap` wide, so that "is any within `gap` of
+/// this one" looks at the nine cells around it instead of every point: the random families
+/// draw thousands of starts (`cacn bench` a hundred thousand). The answer is that of testing
+/// every point: one within `gap` lies in a neighbouring cell.
+struct SpacedPoints {
+    gap: Real,
+    cells: rustc_hash::FxHashMap<(i64, i64), Vec<Vec3>>,
+}
+
+impl SpacedPoints {
+    fn new(gap: Real) -> Self {
+        Self {
+            gap,
+            cells: Default::default(),
+        }
+    }
+
+    fn cell(&self, p: Vec3) -> (i64, i64) {
+        let cell = self.gap.max(1e-9);
+        ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
+    }
+
+    /// Whether no point so far lies closer than `gap` to `p` (in 3D; pass z = 0 throughout
+    /// for horizontal distances).
+    fn is_clear(&self, p: Vec3) -> bool {
+        let (cx, cy) = self.cell(p);
+        (-1..=1).all(|dx| {
+            (-1..=1).all(|dy| {
+                self.cells
+                    .get(&(cx + dx, cy + dy))
+                    .is_none_or(|v| v.iter().all(|&q| (q - p).length() >= self.gap))
+            })
+        })
+    }
+
+    fn insert(&mut self, p: Vec3) {
+        let c = self.cell(p);
+        self.cells.entry(c).or_default().push(p);
+    }
+}
+
 fn scenario(name: String, uavs: Vec<UavSpec>) -> Scenario {
     Scenario {
         name: Some(name),
@@ -83,6 +124,7 @@ pub fn random_circle(o: &RandomCircle) -> Scenario {
     let min_gap = params.separation_m * 1.5;
     let (lo, hi) = o.altitude_m;
     let mut uavs: Vec<UavSpec> = Vec::with_capacity(o.n);
+    let (mut starts, mut goals) = (SpacedPoints::new(min_gap), SpacedPoints::new(min_gap));
     let mut tries = 0;
     while uavs.len() < o.n && tries < 100_000 {
         tries += 1;
@@ -93,7 +135,7 @@ pub fn random_circle(o: &RandomCircle) -> Scenario {
             lo
         };
         let start = Vec3::new(o.radius_m * a.cos(), o.radius_m * a.sin(), z0);
-        if uavs.iter().any(|u| (u.start - start).length() < min_gap) {
+        if !starts.is_clear(start) {
             continue;
         }
         let jitter = if o.goal_jitter_rad > 0.0 {
@@ -110,12 +152,12 @@ pub fn random_circle(o: &RandomCircle) -> Scenario {
         let goal = Vec3::new(o.radius_m * b.cos(), o.radius_m * b.sin(), z1);
         // Goals as far apart horizontally as starts are in 3D: two UAVs bound for one spot at
         // different altitudes would have to swap levels over it.
-        if uavs
-            .iter()
-            .any(|u| crate::math::horizontal(u.goal - goal).length() < min_gap)
-        {
+        let goal_h = Vec3::new(goal.x, goal.y, 0.0);
+        if !goals.is_clear(goal_h) {
             continue;
         }
+        starts.insert(start);
+        goals.insert(goal_h);
         uavs.push(spec(format!("UAV{}", uavs.len() + 1), start, goal));
     }
     scenario(format!("random-circle-n{}-s{}", o.n, o.seed), uavs)
@@ -258,8 +300,8 @@ impl RandomAirspace {
 /// level straight route of `route_m` in a uniformly random heading. Starts are at least 1.5
 /// separations apart (drawn again until they are), as in [`random_circle`].
 ///
-/// A square too dense to hold `n` such starts yields fewer UAVs after 100 000 draws; check
-/// `uavs.len()` when the density is above about 200 per km².
+/// A square too dense to hold `n` such starts yields fewer UAVs after max(100 000, 20n + 1000)
+/// draws; check `uavs.len()` when the density is above about 200 per km².
 ///
 /// # Examples
 /// ```
@@ -277,8 +319,9 @@ pub fn random_airspace(o: &RandomAirspace) -> Scenario {
     let half = o.side_m() / 2.0;
     let (lo, hi) = o.altitude_m;
     let mut uavs: Vec<UavSpec> = Vec::with_capacity(o.n);
+    let mut starts = SpacedPoints::new(min_gap);
     let mut tries = 0;
-    while uavs.len() < o.n && tries < 100_000 {
+    while uavs.len() < o.n && tries < (20 * o.n + 1000).max(100_000) {
         tries += 1;
         let x = if half > 0.0 {
             rng.random_range(-half..half)
@@ -297,9 +340,10 @@ pub fn random_airspace(o: &RandomAirspace) -> Scenario {
         };
         let heading: Real = rng.random_range(0.0..std::f64::consts::TAU);
         let start = Vec3::new(x, y, z);
-        if uavs.iter().any(|u| (u.start - start).length() < min_gap) {
+        if !starts.is_clear(start) {
             continue;
         }
+        starts.insert(start);
         let goal = start + Vec3::new(heading.cos(), heading.sin(), 0.0) * o.route_m;
         uavs.push(spec(format!("UAV{}", uavs.len() + 1), start, goal));
     }

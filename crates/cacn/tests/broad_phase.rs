@@ -517,7 +517,7 @@ fn resolver_scans_through_the_grid_equal_full_scans() {
         // Sense selection starting from the space's graph decides as from scratch.
         for space in step.network.collision_spaces() {
             let graph = step.network.graph.induced(&space);
-            for &k in space.iter().take(3) {
+            for &k in space.iter().take(8) {
                 let around = Surroundings::of(&step.traffic, &step.network, sim.uavs(), k, p);
                 let view = SpaceView {
                     members: &space,
@@ -589,7 +589,7 @@ fn resolver_scans_through_the_grid_equal_full_scans() {
         sim.advance();
     }
     assert!(checked > 100, "only {checked} return tests");
-    assert!(senses > 50, "only {senses} sense selections");
+    assert!(senses > 60, "only {senses} sense selections");
 }
 
 /// The network build in parallel (several rayon threads, at least 2,048 active UAVs) gives the
