@@ -2,8 +2,8 @@
 //! accepts and `cacn run` flies; options that a family does not have, and impossible values,
 //! exit with code 2.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
+use common::{fails, ok};
 
 const FAMILIES: [&str; 9] = [
     "head-on",
@@ -16,37 +16,6 @@ const FAMILIES: [&str; 9] = [
     "streams",
     "grid",
 ];
-
-fn cacn(args: &[&str], dir: &Path) -> Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_cacn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the cacn binary runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        !stderr.contains("panicked"),
-        "cacn {args:?} panicked:\n{stderr}"
-    );
-    out
-}
-
-fn ok(args: &[&str], dir: &Path) -> String {
-    let out = cacn(args, dir);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "cacn {args:?}:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn fails(args: &[&str], dir: &Path) -> String {
-    let out = cacn(args, dir);
-    assert_eq!(out.status.code(), Some(2), "cacn {args:?} should exit 2");
-    String::from_utf8(out.stderr).unwrap()
-}
 
 #[test]
 fn every_family_generates_validates_and_runs() {

@@ -3,32 +3,8 @@
 //! its line.
 
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn cacn(args: &[&str], dir: &Path) -> Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_cacn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the cacn binary runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        !stderr.contains("panicked"),
-        "cacn {args:?} panicked:\n{stderr}"
-    );
-    out
-}
-
-fn ok(args: &[&str], dir: &Path) -> String {
-    let out = cacn(args, dir);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "cacn {args:?}:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+mod common;
+use common::{cacn, ok};
 
 /// Runs `cacn validate` on a file `name` holding `text`; expects exit 2 and returns stderr.
 fn invalid(dir: &Path, name: &str, text: &str) -> String {

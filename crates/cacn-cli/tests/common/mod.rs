@@ -1,0 +1,40 @@
+//! Running the `cacn` binary as a user would, for the command-line tests.
+// Each test binary includes this module and uses a part of it.
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// `cacn args…` run in `dir`; a panic is a failure whatever the exit code.
+pub fn cacn(args: &[&str], dir: &Path) -> Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_cacn"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the cacn binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !stderr.contains("panicked"),
+        "cacn {args:?} panicked:\n{stderr}"
+    );
+    out
+}
+
+/// `cacn args…` that must succeed: its standard output.
+pub fn ok(args: &[&str], dir: &Path) -> String {
+    let out = cacn(args, dir);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "cacn {args:?}:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// `cacn args…` that must fail with exit code 2 (bad input): its standard error.
+pub fn fails(args: &[&str], dir: &Path) -> String {
+    let out = cacn(args, dir);
+    assert_eq!(out.status.code(), Some(2), "cacn {args:?} should exit 2");
+    String::from_utf8(out.stderr).unwrap()
+}
