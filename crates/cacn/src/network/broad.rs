@@ -432,9 +432,9 @@ impl UniformGrid {
         }
     }
 
-    /// Calls `f` with the member list of every occupied cell within `ring` cells (Chebyshev)
-    /// of the cell of indexed point `i`.
-    pub fn for_each_cell_near(&self, i: usize, ring: i64, mut f: impl FnMut(&[u32])) {
+    /// Calls `f` with the coordinates and member list of every occupied cell within `ring`
+    /// cells (Chebyshev) of the cell of indexed point `i`.
+    pub fn for_each_cell_near(&self, i: usize, ring: i64, mut f: impl FnMut((i64, i64), &[u32])) {
         let own = self.slot[i];
         if own == NONE {
             return;
@@ -444,15 +444,16 @@ impl UniformGrid {
         if side * side > self.coords.len() as i128 {
             for (c, &(x, y)) in self.coords.iter().enumerate() {
                 if (x - cx).abs() <= ring && (y - cy).abs() <= ring {
-                    f(self.cell_members(c));
+                    f((x, y), self.cell_members(c));
                 }
             }
             return;
         }
         for dy in -ring..=ring {
             for dx in -ring..=ring {
-                if let Some(c) = self.cell_id(cx.wrapping_add(dx), cy.wrapping_add(dy)) {
-                    f(self.cell_members(c));
+                let xy = (cx.wrapping_add(dx), cy.wrapping_add(dy));
+                if let Some(c) = self.cell_id(xy.0, xy.1) {
+                    f(xy, self.cell_members(c));
                 }
             }
         }
@@ -507,7 +508,6 @@ impl UniformGrid {
         // In cell units, as the cells were assigned (⌊x/cell⌋): a member q of cell c has
         // c ≤ q/cell < c + 1, so its distance from `at` is at least the gap to that rectangle.
         // The gap test is widened for rounding, so it only keeps more cells.
-        let own = self.coords[self.slot[i] as usize];
         let keep = |c: (i64, i64)| match at {
             None => true,
             Some((x, y)) => {
@@ -523,32 +523,16 @@ impl UniformGrid {
         // Each indexed point lies in one cell; a point made loose after the build may still
         // be in one too, and is visited with the loose ones only, so none comes twice.
         let loose = &self.loose;
-        let mut visit = |m: &[u32]| {
+        self.for_each_cell_near(i, ring, |xy, m| {
+            if !keep(xy) {
+                return;
+            }
             for &j in m {
                 if j as usize != i && (loose.is_empty() || loose.binary_search(&j).is_err()) {
                     f(j as usize);
                 }
             }
-        };
-        let side = 2 * ring as i128 + 1;
-        if side * side > self.coords.len() as i128 {
-            for (c, &xy) in self.coords.iter().enumerate() {
-                if (xy.0 - own.0).abs() <= ring && (xy.1 - own.1).abs() <= ring && keep(xy) {
-                    visit(self.cell_members(c));
-                }
-            }
-        } else {
-            for dy in -ring..=ring {
-                for dx in -ring..=ring {
-                    let xy = (own.0.wrapping_add(dx), own.1.wrapping_add(dy));
-                    if keep(xy)
-                        && let Some(c) = self.cell_id(xy.0, xy.1)
-                    {
-                        visit(self.cell_members(c));
-                    }
-                }
-            }
-        }
+        });
         for &j in &self.loose {
             if j as usize != i {
                 f(j as usize);

@@ -61,21 +61,24 @@ impl Resolver for CnResolver {
                         && (ctx.uavs[u].mode != Mode::Avoid || ctx.network.in_alert(u))
                 })
                 .collect();
-            // The open alert has an uncommanded member, which is eligible: never None.
-            let slot = match caches.iter().position(|(s, _)| *s == space) {
-                Some(i) => i,
-                None => {
-                    caches.push((space.clone(), KeyNodeCache::default()));
-                    caches.len() - 1
-                }
+            // Only unweighted contraction has anything worth keeping between passes.
+            let mut scratch = KeyNodeCache::default();
+            let cache = if self.method == KeyNodeMethod::Contraction {
+                let slot = match caches.iter().position(|(s, _)| *s == space) {
+                    Some(i) => i,
+                    None => {
+                        caches.push((space.clone(), KeyNodeCache::default()));
+                        caches.len() - 1
+                    }
+                };
+                &mut caches[slot].1
+            } else {
+                &mut scratch
             };
-            let Some(local) = select_key_node_cached(
-                self.method,
-                &graph,
-                &eligible,
-                &mut self.rng,
-                &mut caches[slot].1,
-            ) else {
+            // The open alert has an uncommanded member, which is eligible: never None.
+            let Some(local) =
+                select_key_node_cached(self.method, &graph, &eligible, &mut self.rng, cache)
+            else {
                 break;
             };
             let k = space[local];

@@ -100,6 +100,19 @@ impl<'a> StepContext<'a> {
     /// is kept and not logged again, so a persisting alert does not inflate the count.
     pub fn command(&mut self, k: usize, cmd: VerticalCommand) {
         self.commanded[k] = true;
+        self.fly(k, cmd);
+    }
+
+    /// Puts UAV `k` on `cmd` as [`Self::command`] does, without counting it as commanded in
+    /// this step, so the resolver may still choose it: the hold of a returning UAV that runs
+    /// into an alert (spec §6).
+    pub fn hold(&mut self, k: usize, cmd: VerticalCommand) {
+        self.fly(k, cmd);
+    }
+
+    /// Re-plans, refreshes the traffic and the network, and logs the manoeuvre, unless `cmd` is
+    /// the command in force.
+    fn fly(&mut self, k: usize, cmd: VerticalCommand) {
         let uav = &mut self.uavs[k];
         let same = uav.mode == Mode::Avoid
             && uav

@@ -215,8 +215,7 @@ fn hold_returns_in_alert(ctx: &mut StepContext<'_>) {
         if let Some(mut cmd) = uav.command {
             cmd.target_z = uav.pos.z;
             cmd.issued_at = ctx.t;
-            ctx.command(k, cmd);
-            ctx.commanded[k] = false;
+            ctx.hold(k, cmd);
         }
     }
 }
