@@ -12,8 +12,8 @@ use std::time::Instant;
 
 use crate::generate::{RandomAirspace, random_airspace};
 use crate::math::Real;
-use crate::motion::Mode;
 use crate::network::BroadPhase;
+use crate::picture::Mode;
 use crate::resolve::{UnknownMethod, resolver_by_name};
 use crate::scenario::Scenario;
 use crate::sim::Simulation;
@@ -280,12 +280,13 @@ pub fn run_scenario(
 
         sim.resolve(&mut state, resolver.as_mut());
         (st.resolve, cpu.resolve) = clock.lap();
-        ld.key_nodes = state.key_nodes.len();
+        ld.key_nodes = state.decision.key_nodes.len();
         ld.largest_space = state
+            .decision
             .events
             .iter()
             .filter_map(|e| match &e.kind {
-                crate::sim::EventKind::KeyNode {
+                crate::picture::EventKind::KeyNode {
                     collision_space, ..
                 } => Some(collision_space.len()),
                 _ => None,
@@ -301,7 +302,13 @@ pub fn run_scenario(
         (st.advance, cpu.advance) = clock.lap();
         (st.total, cpu.total) = whole.lap();
 
-        (step, state.events.len(), &state.key_nodes, &state.returned).hash(&mut events);
+        (
+            step,
+            state.decision.events.len(),
+            &state.decision.key_nodes,
+            &state.decision.returned,
+        )
+            .hash(&mut events);
         times.push(st);
         cpu_times.push(cpu);
         load.push(ld);
@@ -421,7 +428,7 @@ mod tests {
         let returns = flown
             .events
             .iter()
-            .filter(|e| matches!(e.kind, crate::sim::EventKind::Return { .. }))
+            .filter(|e| matches!(e.kind, crate::picture::EventKind::Return { .. }))
             .count();
         assert!(returns > 0);
     }

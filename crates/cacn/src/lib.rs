@@ -11,14 +11,15 @@ pub mod atomic;
 pub mod bench;
 pub mod case_study;
 pub mod detect;
+pub mod detect_table;
 pub mod experiment;
 pub mod generate;
 pub mod geo;
 pub mod math;
-pub mod motion;
 pub mod network;
 pub mod output;
 pub mod params;
+pub mod picture;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod replay;
@@ -26,9 +27,9 @@ pub mod resolve;
 pub mod run_folder;
 pub mod scenario;
 pub mod select;
-pub mod sense;
 
 pub use params::Params;
 pub use scenario::{Scenario, UavSpec};
 pub mod metrics;
 pub mod sim;
+pub mod step;

@@ -12,7 +12,8 @@ use serde_json::{Value, json};
 
 use crate::metrics::Summary;
 use crate::params::Params;
-use crate::sim::{Event, EventKind, RunResult};
+use crate::picture::{Event, EventKind};
+use crate::sim::RunResult;
 
 /// The header of `trajectories.csv`: the contract's first ten columns, then the paper's node
 /// attributes.

@@ -14,9 +14,10 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use crate::motion::Mode;
-use crate::sense::Sense;
-use crate::sim::{EventKind, RunResult, TrajectoryRow};
+use crate::picture::EventKind;
+use crate::picture::Mode;
+use crate::picture::Sense;
+use crate::sim::{RunResult, TrajectoryRow};
 
 /// The page: markup, style and script, with `/*CACN_DATA*/` where the run goes.
 const TEMPLATE: &str = include_str!("../assets/replay.html");

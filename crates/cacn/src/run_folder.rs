@@ -13,10 +13,11 @@ use serde_json::Value;
 
 use crate::math::Vec3;
 use crate::metrics::Summary;
-use crate::motion::Mode;
 use crate::params::Params;
-use crate::sense::Sense;
-use crate::sim::{EdgeSpan, Event, EventKind, NetworkSnapshot, RunResult, TrajectoryRow};
+use crate::picture::Mode;
+use crate::picture::Sense;
+use crate::picture::{Event, EventKind};
+use crate::sim::{EdgeSpan, NetworkSnapshot, RunResult, TrajectoryRow};
 
 /// Why a run folder could not be read: the file, the line (0 when the whole file) and what is
 /// wrong.

@@ -6,9 +6,9 @@ use std::io::{self, BufWriter};
 use std::path::{Path, PathBuf};
 
 use cacn::Scenario;
-use cacn::detect::{
-    AlertThresholds, DaaTrace, DetectCsvWriter, DetectRow, each_daa_row, each_scenario_row,
-    load_daa, scenario_table_budget,
+use cacn::detect::{AlertThresholds, DaaTrace, load_daa};
+use cacn::detect_table::{
+    DetectCsvWriter, DetectRow, each_daa_row, each_scenario_row, scenario_table_budget,
 };
 use cacn::geo::Ellipsoid;
 use cacn::params::Params;

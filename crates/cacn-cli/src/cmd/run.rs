@@ -6,8 +6,9 @@ use std::str::FromStr;
 
 use cacn::Scenario;
 use cacn::output::Provenance;
+use cacn::picture::EventKind;
 use cacn::resolve::{METHODS, resolver_by_name};
-use cacn::sim::{EventKind, RunResult};
+use cacn::sim::RunResult;
 
 use crate::error::{CliError, io_error};
 

@@ -4,7 +4,6 @@
 mod alert;
 mod cpa;
 mod daa;
-mod table;
 
 pub use alert::{AlertThresholds, PairGeometry, VerticalIntent, traffic_alert};
 pub use cpa::{
@@ -14,10 +13,6 @@ pub use cpa::{
 pub use daa::{
     DaaAircraft, DaaError, DaaErrorKind, DaaPosition, DaaSnapshot, DaaTrace, LocalState,
     MAX_DAA_BYTES, load_daa, parse_daa,
-};
-pub use table::{
-    DETECT_CSV_HEADER, DetectCsvWriter, DetectRow, MAX_PAIR_TESTS, daa_rows, each_daa_row,
-    each_scenario_row, scenario_rows, scenario_table_budget, write_detect_csv,
 };
 
 use crate::math::Vec3;

@@ -6,9 +6,10 @@ use super::canvas::{self, MUTED, MarkShape};
 use super::chart::{ChartOptions, Marks, Series, draw_line_chart};
 use super::tracks::{Timeline, uav_name};
 use super::{PlotError, title};
-use crate::motion::Mode;
-use crate::sense::Sense;
-use crate::sim::{EventKind, RunResult};
+use crate::picture::EventKind;
+use crate::picture::Mode;
+use crate::picture::Sense;
+use crate::sim::RunResult;
 
 /// At most this many UAVs get a colour and a legend line: all of them in small runs, else the
 /// ones that strayed farthest from their starting altitude; the rest are grey, so that the

@@ -123,10 +123,11 @@ mod tests {
     use super::*;
     use crate::math::Vec3;
     use crate::metrics::Summary;
-    use crate::motion::Mode;
     use crate::params::Params;
-    use crate::sense::Sense;
-    use crate::sim::{Event, EventKind, NetworkSnapshot, TrajectoryRow};
+    use crate::picture::Mode;
+    use crate::picture::Sense;
+    use crate::picture::{Event, EventKind};
+    use crate::sim::{NetworkSnapshot, TrajectoryRow};
 
     /// A fresh folder under the system's temporary folder.
     fn temp_dir(name: &str) -> PathBuf {

@@ -8,7 +8,8 @@ use super::canvas::{self, ALERT, MarkShape, TA_FILL};
 use super::chart::{ChartOptions, Marks, RefLine, Series, draw_line_chart};
 use super::tracks::{Timeline, uav_name};
 use super::{PlotError, title};
-use crate::sim::{EventKind, RunResult};
+use crate::picture::EventKind;
+use crate::sim::RunResult;
 
 /// At most this many pairs are drawn (the closest ones): more lines are unreadable, and the
 /// palette has ten colours, so no two pairs share one.

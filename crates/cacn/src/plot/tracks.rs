@@ -3,7 +3,7 @@
 
 use crate::detect::closest_approach_within;
 use crate::math::{Real, Vec3};
-use crate::motion::Mode;
+use crate::picture::Mode;
 use crate::sim::{RunResult, TrajectoryRow};
 
 /// The rows of a run as frames: `frames[k][i]` is UAV `i`'s row at `times[k]`, if any.

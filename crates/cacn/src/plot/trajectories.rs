@@ -8,8 +8,9 @@ use plotters::prelude::*;
 use super::canvas::{self, ALERT, Area, DrawResult, Glyph, INK, LegendEntry, MarkShape, TA_FILL};
 use super::tracks::{Timeline, uav_name};
 use super::{PlotError, title};
-use crate::motion::Mode;
-use crate::sim::{EventKind, RunResult};
+use crate::picture::EventKind;
+use crate::picture::Mode;
+use crate::sim::RunResult;
 
 /// Above this many UAVs the legend does not list them one by one (their ids are on the plot).
 const LEGEND_MAX_UAVS: usize = 12;

@@ -1,18 +1,23 @@
 //! Conflict resolution: the [`Resolver`] trait that the paper's method and every baseline
-//! implement, the step context they act through, and the registry of methods by name.
+//! implement, and [`Decide`], what a resolver reads (the picture and its threat network) and
+//! says (commands) during one step.
+//!
+//! The paper's method is [`cn`] (Algorithm 1 with its key node, sense and manoeuvre); the
+//! baselines are one file each; what they share is in [`common`]; [`registry`] names them all.
 
-mod cn;
-pub mod maneuver;
+pub mod cn;
+pub mod common;
 mod mvp;
 mod mvp3d;
 mod none;
 mod orca;
+pub mod registry;
 mod tcas;
 
-pub use cn::{CnResolver, SenseChoice};
+pub use cn::{CnResolver, SenseChoice, residual_threat};
 pub use mvp::{
-    ConflictSet, MvpResolver, Responsibility, VerticalCorrection, VerticalShare, responsibility,
-    time_to_goal, vertical_corrections, vertical_share,
+    ConflictSet, MvpResolver, VerticalCorrection, VerticalShare, vertical_corrections,
+    vertical_share,
 };
 pub use mvp3d::{Mvp3dResolver, horizontal_correction};
 pub use none::NoResolution;
@@ -20,69 +25,83 @@ pub use orca::{
     OrcaResolver, VerticalHalfLine, choose_vertical_speed, orca_half_line,
     vertical_velocity_obstacle,
 };
+pub use registry::{METHODS, UnknownMethod, method_variant, resolver_by_name};
 pub use tcas::{Encounter, TcasResolver, choose_sense};
 
 use crate::math::Real;
-use crate::motion::{Mode, Uav, VerticalCommand};
-use crate::network::{ThreatNetwork, Traffic, threat_weight};
+use crate::network::ThreatNetwork;
 use crate::params::Params;
-use crate::select::KeyNodeMethod;
-use crate::sense::Sense;
-use crate::sim::{Event, EventKind};
+use crate::picture::{
+    Command, Commanded, Event, EventKind, Flight, Picture, Traffic, VerticalCommand,
+};
 
-/// A conflict-resolution method. Each step, after guidance and detection, the simulator hands
-/// it the airspace; it issues commands through [`StepContext::command`].
+/// A conflict-resolution method. Each step, after detection, a host hands it the picture and
+/// its threat network through [`Decide`]; it answers with commands
+/// ([`Decide::command`]), which the host applies to the vehicles.
 pub trait Resolver {
     /// The name used by `--method` and in output files.
     fn name(&self) -> &str;
 
     /// Resolve the alerts of this step.
-    fn resolve(&mut self, ctx: &mut StepContext<'_>);
+    fn resolve(&mut self, ctx: &mut Decide<'_>);
 }
 
-/// What a resolver sees and may change during one step.
-pub struct StepContext<'a> {
+/// What a resolver sees and says during one step: the picture (positions, velocities,
+/// intents) and its threat network, both updated by every command so the next choice of the
+/// step sees it, and the commands and log of the step.
+pub struct Decide<'a> {
     /// Current time (s).
     pub t: Real,
     /// Parameters.
     pub params: &'a Params,
-    /// Every UAV.
-    pub uavs: &'a mut [Uav],
-    /// Positions and planned velocities; kept in step with `uavs` by [`Self::command`].
-    pub traffic: &'a mut Traffic,
+    /// The picture's traffic rows; kept in step with `flights` by [`Self::command`].
+    pub(crate) traffic: &'a mut Traffic,
+    /// The picture's flight models (intent and prediction) of every track.
+    pub(crate) flights: &'a mut [Flight],
+    /// Which tracks take commands.
+    cooperative: &'a [bool],
     /// The threat network; kept in step with `traffic` by [`Self::command`].
-    pub network: &'a mut ThreatNetwork,
-    /// UAVs commanded during this step.
+    pub(crate) network: &'a mut ThreatNetwork,
+    /// The commands of this step, in the order issued, by track index.
+    pub(crate) commands: Vec<(usize, Command)>,
+    /// Tracks commanded during this step.
     pub commanded: Vec<bool>,
     /// Events of this step.
     pub events: Vec<Event>,
-    /// UAVs chosen as key nodes during this step.
+    /// Tracks chosen as key nodes during this step.
     pub key_nodes: Vec<usize>,
     /// Residual threat factor RTF_t of each key-node selection of this step (eq. 20).
     pub rtf_samples: Vec<Real>,
     /// Sense reversals commanded during this step: a command whose sense differs from the
-    /// one in force of a UAV still in its encounter (avoiding or returning).
+    /// one in force of a track still in its encounter (avoiding or returning).
     pub reversals: usize,
-    /// Key-node selections of this step whose key UAV was in a traffic alert.
+    /// Key-node selections of this step whose key track was in a traffic alert.
     pub key_nodes_in_alert: usize,
 }
 
-impl<'a> StepContext<'a> {
-    /// Creates the context of one step.
+impl<'a> Decide<'a> {
+    /// The decision of one step over `picture` and its `network`.
     pub fn new(
-        t: Real,
         params: &'a Params,
-        uavs: &'a mut [Uav],
-        traffic: &'a mut Traffic,
+        picture: &'a mut Picture,
         network: &'a mut ThreatNetwork,
     ) -> Self {
-        let n = uavs.len();
+        let t = picture.t();
+        let n = picture.len();
+        let Picture {
+            traffic,
+            flights,
+            cooperative,
+            ..
+        } = picture;
         Self {
             t,
             params,
-            uavs,
             traffic,
+            flights,
+            cooperative,
             network,
+            commands: Vec::new(),
             commanded: vec![false; n],
             events: Vec::new(),
             key_nodes: Vec::new(),
@@ -90,6 +109,32 @@ impl<'a> StepContext<'a> {
             reversals: 0,
             key_nodes_in_alert: 0,
         }
+    }
+
+    /// Positions, velocities and commanded levels of every track (predicted: commands of this
+    /// step included).
+    pub fn traffic(&self) -> &Traffic {
+        self.traffic
+    }
+
+    /// Every track's flight model: its intent and the step it is predicted to fly.
+    pub fn flights(&self) -> &[Flight] {
+        self.flights
+    }
+
+    /// The threat network of the predicted picture.
+    pub fn network(&self) -> &ThreatNetwork {
+        self.network
+    }
+
+    /// Whether track `k` takes commands (non-cooperative traffic must be avoided by others).
+    pub fn is_cooperative(&self, k: usize) -> bool {
+        self.cooperative.get(k).copied().unwrap_or(true)
+    }
+
+    /// The commands issued so far in this step, in order, by track index.
+    pub fn commands(&self) -> &[(usize, Command)] {
+        &self.commands
     }
 
     /// Logs the residual threat factor around key node `k`; call after commanding it (eq. 20
@@ -103,64 +148,90 @@ impl<'a> StepContext<'a> {
         ));
     }
 
-    /// Puts UAV `k` on `cmd`: re-plans its step, updates the traffic and the network, logs a
+    /// Puts track `k` on `cmd`: re-predicts its step, updates the traffic and the network, logs a
     /// `maneuver` event. A command equal to the one in force (same sense, target within 1 m)
-    /// is kept and not logged again, so a persisting alert does not inflate the count.
+    /// is kept and not logged again, so a persisting alert does not inflate the count. A
+    /// non-cooperative track is never commanded.
     pub fn command(&mut self, k: usize, cmd: VerticalCommand) {
-        self.commanded[k] = true;
-        self.fly(k, cmd);
-    }
-
-    /// Puts UAV `k` on `cmd` as [`Self::command`] does, without counting it as commanded in
-    /// this step, so the resolver may still choose it: the hold of a returning UAV that runs
-    /// into an alert (spec §6).
-    pub fn hold(&mut self, k: usize, cmd: VerticalCommand) {
-        self.fly(k, cmd);
-    }
-
-    /// Re-plans, refreshes the traffic and the network, and logs the manoeuvre, unless `cmd` is
-    /// the command in force.
-    fn fly(&mut self, k: usize, cmd: VerticalCommand) {
-        let uav = &mut self.uavs[k];
-        let same = uav.mode == Mode::Avoid
-            && uav
-                .command
-                .is_some_and(|c| c.sense == cmd.sense && (c.target_z - cmd.target_z).abs() < 1.0);
-        if same {
+        if !self.is_cooperative(k) {
             return;
         }
-        // The sense in force: the command's while avoiding, the way back while returning.
-        let in_force = uav.command.and_then(|c| match uav.mode {
-            Mode::Avoid => Some(c.sense),
-            Mode::Return if uav.route_altitude_at(uav.pos) > uav.pos.z => Some(Sense::Climb),
-            Mode::Return => Some(Sense::Descend),
-            _ => None,
-        });
-        if let Some(c) = uav.command
-            && in_force.is_some_and(|s| s != cmd.sense)
-            && (cmd.target_z - uav.pos.z).abs() >= 1.0
-        {
-            // An encounter is the pair: against another intruder the count starts again.
-            uav.reversals = if c.intruder == cmd.intruder {
-                uav.reversals + 1
-            } else {
-                0
-            };
+        self.commanded[k] = true;
+        self.fly(k, Command::Vertical(cmd));
+    }
+
+    /// Puts track `k` on `cmd` as [`Self::command`] does, without counting it as commanded in
+    /// this step, so the resolver may still choose it: the hold of a returning track that runs
+    /// into an alert (docs/spec.md §6).
+    pub fn hold(&mut self, k: usize, cmd: VerticalCommand) {
+        if !self.is_cooperative(k) {
+            return;
+        }
+        self.fly(k, Command::Vertical(cmd));
+    }
+
+    /// Puts track `k`, avoiding, on track `track_rad` (the horizontal baselines): its guidance
+    /// holds it until it leaves the avoid mode. Re-predicts, updates traffic and network; not
+    /// logged (the vertical command it comes with is).
+    pub fn command_track(&mut self, k: usize, track_rad: Real) {
+        if !self.is_cooperative(k) {
+            return;
+        }
+        let cmd = Command::Track { track_rad };
+        self.flights[k].apply(&cmd, self.params);
+        self.traffic.refresh(k, &self.flights[k]);
+        self.network.update_node(self.traffic, k, self.params);
+        self.commands.push((k, cmd));
+    }
+
+    /// Logs a manoeuvre of track `k` with its command in force (a change of track alone, which
+    /// [`Self::command`] would not log), and counts it as commanded.
+    pub fn log_maneuver(&mut self, k: usize) {
+        if let Some(cmd) = self.flights[k].command {
+            self.commanded[k] = true;
+            self.events.push(Event {
+                t: self.t,
+                kind: EventKind::Maneuver {
+                    uav: k,
+                    sense: cmd.sense,
+                    target_z: cmd.target_z,
+                },
+            });
+        }
+    }
+
+    /// Re-predicts, refreshes the traffic and the network, records the command and logs the
+    /// manoeuvre, unless `cmd` is the command in force.
+    fn fly(&mut self, k: usize, cmd: Command) {
+        let Commanded::Flown { reversal } = self.flights[k].apply(&cmd, self.params) else {
+            return;
+        };
+        if reversal {
             self.reversals += 1;
         }
-        uav.mode = Mode::Avoid;
-        uav.command = Some(cmd);
-        uav.plan_step(self.params);
-        self.traffic.refresh(k, uav);
+        self.traffic.refresh(k, &self.flights[k]);
         self.network.update_node(self.traffic, k, self.params);
-        self.events.push(Event {
-            t: self.t,
-            kind: EventKind::Maneuver {
-                uav: k,
-                sense: cmd.sense,
-                target_z: cmd.target_z,
-            },
-        });
+        self.commands.push((k, cmd));
+        if let Command::Vertical(c) = cmd {
+            self.events.push(Event {
+                t: self.t,
+                kind: EventKind::Maneuver {
+                    uav: k,
+                    sense: c.sense,
+                    target_z: c.target_z,
+                },
+            });
+        }
+    }
+
+    /// Starts track `k` back to its route (the return rule's decision); re-predicts and
+    /// updates traffic and network.
+    pub(crate) fn start_return(&mut self, k: usize) {
+        let cmd = Command::Return;
+        self.flights[k].apply(&cmd, self.params);
+        self.traffic.refresh(k, &self.flights[k]);
+        self.network.update_node(self.traffic, k, self.params);
+        self.commands.push((k, cmd));
     }
 
     /// Logs the choice of key node `k` in `space`; call before commanding it.
@@ -178,112 +249,4 @@ impl<'a> StepContext<'a> {
             },
         });
     }
-}
-
-/// The residual threat factor around key node `k` (eq. 20, spec §8): the summed threat weights
-/// of the pairs among the UAVs within `radius` of k, per UAV of that area, after the manoeuvre.
-///
-/// The paper leaves t_ij^k undefined; it is read here as ω_ij, the weight of eq. 10.
-///
-/// The area is found through the network's broad phase ([`ThreatNetwork::candidates`] with no
-/// look-ahead), then tested exactly: the same UAVs, in the same order, as testing every UAV.
-///
-/// # Complexity
-/// O(c + a²) for c UAVs in the grid cells around k and a in the area; O(n + a²) without the
-/// grid.
-pub fn residual_threat(traffic: &Traffic, network: &ThreatNetwork, k: usize, radius: Real) -> Real {
-    let within = |i: usize| (traffic.pos[i] - traffic.pos[k]).length() <= radius;
-    let mut area = Vec::new();
-    network.for_each_candidate(traffic, k, 0.0, radius, 0.0, |i| {
-        if within(i) {
-            area.push(i);
-        }
-    });
-    if traffic.active[k] && within(k) {
-        area.push(k);
-    }
-    area.sort_unstable();
-    if area.is_empty() {
-        return 0.0;
-    }
-    let mut sum = 0.0;
-    for (a, &i) in area.iter().enumerate() {
-        for &j in &area[a + 1..] {
-            sum += threat_weight(
-                traffic.pos[j] - traffic.pos[i],
-                traffic.vel[j] - traffic.vel[i],
-            );
-        }
-    }
-    sum / area.len() as Real
-}
-
-/// The names `--method` accepts.
-pub const METHODS: &[&str] = &[
-    "contraction",
-    "degree",
-    "random",
-    "contraction-weighted",
-    "random-sense",
-    "none",
-    "mvp",
-    "mvp3d",
-    "tcas",
-    "orca",
-];
-
-/// An unknown `--method` name.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown method `{name}`; expected one of: {} (in a batch, NAME:paper runs NAME under the paper preset)", METHODS.join(", "))]
-pub struct UnknownMethod {
-    /// The name given.
-    pub name: String,
-}
-
-/// A method as a batch names it: a `--method` name, or `NAME:paper` for that method under the
-/// paper's literal reading of every CN switch ([`crate::params::CnOptions::paper`]), run beside
-/// the defaults on the same scenarios. Returns the name and whether the preset applies.
-///
-/// # Errors
-/// [`UnknownMethod`] for an unknown name or suffix.
-pub fn method_variant(entry: &str) -> Result<(&str, bool), UnknownMethod> {
-    let (name, paper) = match entry.split_once(':') {
-        Some((name, "paper")) => (name, true),
-        Some(_) => {
-            return Err(UnknownMethod {
-                name: entry.to_string(),
-            });
-        }
-        None => (entry, false),
-    };
-    resolver_by_name(name, 0)?;
-    Ok((name, paper))
-}
-
-/// The resolver called `name`, seeded with `seed` where it draws random numbers.
-pub fn resolver_by_name(name: &str, seed: u64) -> Result<Box<dyn Resolver>, UnknownMethod> {
-    let key = match name {
-        "contraction" => KeyNodeMethod::Contraction,
-        "degree" => KeyNodeMethod::Degree,
-        "random" => KeyNodeMethod::Random,
-        "contraction-weighted" => KeyNodeMethod::ContractionWeighted,
-        "random-sense" => {
-            return Ok(Box::new(CnResolver::with_sense(
-                KeyNodeMethod::Contraction,
-                SenseChoice::CoinFlip,
-                seed,
-            )));
-        }
-        "none" => return Ok(Box::new(NoResolution)),
-        "mvp" => return Ok(Box::new(MvpResolver::new())),
-        "mvp3d" => return Ok(Box::new(Mvp3dResolver::new())),
-        "tcas" => return Ok(Box::new(TcasResolver)),
-        "orca" => return Ok(Box::new(OrcaResolver)),
-        _ => {
-            return Err(UnknownMethod {
-                name: name.to_string(),
-            });
-        }
-    };
-    Ok(Box::new(CnResolver::new(key, seed)))
 }

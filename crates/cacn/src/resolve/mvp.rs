@@ -33,17 +33,16 @@
 
 use std::collections::BTreeSet;
 
-use super::maneuver::{most_urgent_intruder, predicted_altitude};
-use super::{Resolver, StepContext};
+use super::common::{
+    LEVEL_TIE_M, command_rate, most_urgent_intruder, predicted_altitude, responsibility, sense_of,
+};
+use super::{Decide, Resolver};
 use crate::detect::AlertThresholds;
 use crate::math::{Real, horizontal};
-use crate::motion::{Mode, Uav, VerticalCommand};
-use crate::network::{ThreatNetwork, Traffic};
+use crate::network::ThreatNetwork;
 use crate::params::Params;
-use crate::sense::Sense;
-
-/// Two altitudes closer than this (m) are equal: the threshold of the tie-breaks.
-pub(crate) const LEVEL_TIE_M: Real = 1e-6;
+use crate::picture::Traffic;
+use crate::picture::{Flight, Mode, VerticalCommand};
 
 /// A correction that moves the level reached at CPA by less than this (m) is not flown: a UAV
 /// already flying a command that resolves its conflicts keeps it, so re-evaluating MVP every
@@ -62,62 +61,6 @@ pub struct VerticalShare {
     pub dz_second: Real,
 }
 
-/// How the two UAVs of a conflict share its resolution.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Responsibility {
-    /// The first UAV's share: ½ (the reciprocity of MVP and ORCA), or 0 or 1 when one of the
-    /// two leaves the airspace first; the second UAV takes the rest.
-    pub first: Real,
-    /// Until when the conflict matters (s): the horizontal CPA, or the arrival of the UAV that
-    /// leaves first when that comes earlier.
-    pub until_s: Real,
-}
-
-/// Seconds until UAV `k` reaches its goal at its current horizontal speed (infinite when it
-/// does not move horizontally).
-pub fn time_to_goal(traffic: &Traffic, uavs: &[Uav], k: usize) -> Real {
-    let d = horizontal(uavs[k].goal - traffic.pos[k]).length();
-    let v = horizontal(traffic.vel[k]).length();
-    if v > 1e-9 { d / v } else { Real::INFINITY }
-}
-
-/// The shares of the conflict (i, j) whose horizontal CPA is `t_cpa` seconds away: half each,
-/// unless one of them reaches its goal, and so leaves the airspace, before the CPA. That one
-/// keeps its route and the other takes the whole resolution, evaluated at that arrival.
-///
-/// Without this rule two UAVs bound for goals closer together than S (frequent in the paper's
-/// random circles: goals are not spaced) both end their manoeuvre hovering over their goals,
-/// each too close to the other's goal to return to it, and neither ever arrives. A baseline
-/// extension, shared by `mvp`, `mvp3d`, `tcas` and `orca`; in priority-rule terms (BlueSky's
-/// `PRIORULES`), arriving traffic has priority.
-///
-/// # Complexity
-/// O(1).
-pub fn responsibility(
-    traffic: &Traffic,
-    uavs: &[Uav],
-    i: usize,
-    j: usize,
-    t_cpa: Real,
-) -> Responsibility {
-    let (ti, tj) = (
-        time_to_goal(traffic, uavs, i),
-        time_to_goal(traffic, uavs, j),
-    );
-    let first_out = ti.min(tj);
-    if first_out < t_cpa {
-        Responsibility {
-            first: if ti <= tj { 0.0 } else { 1.0 },
-            until_s: first_out,
-        }
-    } else {
-        Responsibility {
-            first: 0.5,
-            until_s: t_cpa,
-        }
-    }
-}
-
 /// MVP's vertical correction for the conflict of UAVs `i` and `j`.
 ///
 /// Predicts both altitudes at the horizontal CPA (each UAV's planned vertical speed, stopped at
@@ -126,7 +69,7 @@ pub fn responsibility(
 /// predicted altitude, `j` away from `i`'s.
 ///
 /// # Arguments
-/// `traffic` holds the planned velocities of this step; `uavs` their commands.
+/// `traffic` holds the planned velocities of this step; `flights` their commands.
 ///
 /// # Returns
 /// The horizon and both displacements; zero when the miss is already m·S_v.
@@ -135,17 +78,17 @@ pub fn responsibility(
 /// O(1).
 pub fn vertical_share(
     traffic: &Traffic,
-    uavs: &[Uav],
+    flights: &[Flight],
     i: usize,
     j: usize,
     params: &Params,
 ) -> VerticalShare {
     let th = AlertThresholds::from_params(params);
     let g = traffic.geometry(i, j, &th);
-    let split = responsibility(traffic, uavs, i, j, g.cpa.t_cpa);
+    let split = responsibility(traffic, flights, i, j, g.cpa.t_cpa);
     let t = split.until_s;
-    let zi = predicted_altitude(&uavs[i], traffic.vel[i].z, t);
-    let zj = predicted_altitude(&uavs[j], traffic.vel[j].z, t);
+    let zi = predicted_altitude(&flights[i], traffic.vel[i].z, t);
+    let zj = predicted_altitude(&flights[j], traffic.vel[j].z, t);
     let dz = zj - zi;
     let required = params.margin * params.separation_m.max(params.zthr_m);
     let intrusion = (required - dz.abs()).max(0.0);
@@ -189,13 +132,13 @@ pub struct VerticalCorrection {
 /// O(n + pairs).
 pub fn vertical_corrections(
     traffic: &Traffic,
-    uavs: &[Uav],
+    flights: &[Flight],
     pairs: &BTreeSet<(usize, usize)>,
     params: &Params,
 ) -> Vec<Option<VerticalCorrection>> {
     let mut out: Vec<Option<VerticalCorrection>> = vec![None; traffic.len()];
     for &(i, j) in pairs {
-        let s = vertical_share(traffic, uavs, i, j, params);
+        let s = vertical_share(traffic, flights, i, j, params);
         for (k, dz) in [(i, s.dz_first), (j, s.dz_second)] {
             let c = out[k].get_or_insert(VerticalCorrection {
                 dv_z: 0.0,
@@ -215,13 +158,13 @@ pub fn vertical_corrections(
 /// Returns `None` when the correction moves that level by less than [`MIN_CORRECTION_M`],
 /// unless `force` (a command is needed anyway, e.g. to carry a heading change).
 pub(crate) fn correction_command(
-    ctx: &StepContext<'_>,
+    ctx: &Decide<'_>,
     k: usize,
     c: &VerticalCorrection,
     force: bool,
 ) -> Option<VerticalCommand> {
     let p = ctx.params;
-    let uav = &ctx.uavs[k];
+    let uav = &ctx.flights[k];
     let t = c.horizon_s;
     let shift = c.dv_z * t;
     if shift.abs() < MIN_CORRECTION_M && !force {
@@ -244,16 +187,6 @@ pub(crate) fn correction_command(
         issued_at: ctx.t,
     })
 }
-
-/// The rate of a command that needs `needed` m/s: at least a tenth of the top vertical speed,
-/// so that a small correction is flown briskly and done with well before the CPA (the level
-/// reached at the CPA is the same) instead of creeping at a few cm/s for the whole horizon.
-pub(crate) fn command_rate(needed: Real, max_rate: Real) -> Real {
-    needed.max(MIN_RATE_FRACTION * max_rate).min(max_rate)
-}
-
-/// The smallest command rate as a fraction of the top vertical speed v·sin φ_max.
-pub(crate) const MIN_RATE_FRACTION: Real = 0.1;
 
 /// The conflicts MVP resolves, BlueSky's `resopairs`: a pair enters when it is in traffic alert
 /// and stays until it is diverging horizontally and at least S apart. A pair whose alert has
@@ -290,15 +223,6 @@ impl ConflictSet {
     }
 }
 
-/// Climb for a non-negative change, descend for a negative one.
-pub(crate) fn sense_of(change: Real) -> Sense {
-    if change >= 0.0 {
-        Sense::Climb
-    } else {
-        Sense::Descend
-    }
-}
-
 /// The `mvp` baseline: cooperative vertical-speed MVP summed over conflicts.
 #[derive(Debug, Clone, Default)]
 pub struct MvpResolver {
@@ -325,9 +249,9 @@ impl Resolver for MvpResolver {
     ///
     /// # Complexity
     /// O(n + conflicts + alerts·n): the intruder lookup of each command scans the alerts.
-    fn resolve(&mut self, ctx: &mut StepContext<'_>) {
+    fn resolve(&mut self, ctx: &mut Decide<'_>) {
         let pairs = self.conflicts.update(ctx.traffic, ctx.network, ctx.params);
-        let corrections = vertical_corrections(ctx.traffic, ctx.uavs, pairs, ctx.params);
+        let corrections = vertical_corrections(ctx.traffic, ctx.flights, pairs, ctx.params);
         let commands: Vec<(usize, VerticalCommand)> = corrections
             .iter()
             .enumerate()
@@ -338,7 +262,7 @@ impl Resolver for MvpResolver {
             })
             .collect();
         for (k, cmd) in commands {
-            if ctx.uavs[k].mode != Mode::Arrived {
+            if ctx.flights[k].mode != Mode::Arrived {
                 ctx.command(k, cmd);
             }
         }

@@ -30,20 +30,18 @@
 //! from where the UAV is (BlueSky resumes navigation direct to the active waypoint), so the
 //! lateral offset is not flown back to the original line.
 //!
-//! Motion support: the held track is the UAV's `track_override`, which `Uav::plan_step` flies
+//! Motion support: the held track is the UAV's `track_override`, which `Flight::plan_step` flies
 //! instead of the heading to the goal while the UAV avoids, so detection at the next step (and
 //! the simulator's count of traffic-alert episodes) sees the track actually flown.
 
-use super::mvp::{
-    ConflictSet, MIN_CORRECTION_M, correction_command, responsibility, vertical_corrections,
-};
-use super::{Resolver, StepContext};
+use super::common::responsibility;
+use super::mvp::{ConflictSet, MIN_CORRECTION_M, correction_command, vertical_corrections};
+use super::{Decide, Resolver};
 use crate::detect::AlertThresholds;
 use crate::math::{EPS_SQ, Real, Vec2, horizontal};
-use crate::motion::Mode;
-use crate::network::Traffic;
 use crate::params::Params;
-use crate::sim::{Event, EventKind};
+use crate::picture::Mode;
+use crate::picture::Traffic;
 
 /// A track change smaller than this (rad) is not flown.
 const TRACK_TOL_RAD: Real = 1e-3;
@@ -121,13 +119,10 @@ impl Mvp3dResolver {
     }
 }
 
-/// Puts UAV `k` on track `h` while it avoids (`Uav::track_override`, which its guidance keeps
-/// until it leaves the avoid mode) and updates the traffic and the network.
-fn fly_track(ctx: &mut StepContext<'_>, k: usize, h: Real) {
-    ctx.uavs[k].track_override = Some(h);
-    ctx.uavs[k].heading = h;
-    ctx.traffic.refresh(k, &ctx.uavs[k]);
-    ctx.network.update_node(ctx.traffic, k, ctx.params);
+/// Puts UAV `k` on track `h` while it avoids (a [`crate::picture::Command::Track`], which its
+/// guidance keeps until it leaves the avoid mode); the picture and the network follow.
+fn fly_track(ctx: &mut Decide<'_>, k: usize, h: Real) {
+    ctx.command_track(k, h);
 }
 
 impl Resolver for Mvp3dResolver {
@@ -141,12 +136,12 @@ impl Resolver for Mvp3dResolver {
     ///
     /// # Complexity
     /// O(n + alerts·n).
-    fn resolve(&mut self, ctx: &mut StepContext<'_>) {
-        let n = ctx.uavs.len();
+    fn resolve(&mut self, ctx: &mut Decide<'_>) {
+        let n = ctx.flights.len();
         self.tracks.resize(n, None);
         for k in 0..n {
             match self.tracks[k] {
-                Some(h) if ctx.uavs[k].mode == Mode::Avoid => fly_track(ctx, k, h),
+                Some(h) if ctx.flights[k].mode == Mode::Avoid => fly_track(ctx, k, h),
                 _ => self.tracks[k] = None,
             }
         }
@@ -154,7 +149,7 @@ impl Resolver for Mvp3dResolver {
             .conflicts
             .update(ctx.traffic, ctx.network, ctx.params)
             .clone();
-        let vertical = vertical_corrections(ctx.traffic, ctx.uavs, &pairs, ctx.params);
+        let vertical = vertical_corrections(ctx.traffic, ctx.flights, &pairs, ctx.params);
         let mut dv_h = vec![Vec2::ZERO; n];
         let th = AlertThresholds::from_params(ctx.params);
         for &(i, j) in &pairs {
@@ -162,7 +157,7 @@ impl Resolver for Mvp3dResolver {
             // Each takes the whole horizontal correction (BlueSky), but a UAV leaving first
             // keeps its route.
             let t_cpa = ctx.traffic.geometry(i, j, &th).cpa.t_cpa;
-            let split = responsibility(ctx.traffic, ctx.uavs, i, j, t_cpa);
+            let split = responsibility(ctx.traffic, ctx.flights, i, j, t_cpa);
             if split.first > 0.0 {
                 dv_h[i] += d;
             }
@@ -174,7 +169,7 @@ impl Resolver for Mvp3dResolver {
         let mut plan = Vec::new();
         for (k, c) in vertical.iter().enumerate() {
             let Some(c) = c else { continue };
-            let uav = &ctx.uavs[k];
+            let uav = &ctx.flights[k];
             let wanted = horizontal(ctx.traffic.vel[k]) + dv_h[k];
             let desired = if wanted.length_squared() > EPS_SQ {
                 wanted.y.atan2(wanted.x)
@@ -192,23 +187,13 @@ impl Resolver for Mvp3dResolver {
             if let Some(cmd) = command {
                 ctx.command(k, cmd);
             }
-            if ctx.uavs[k].mode != Mode::Avoid {
+            if ctx.flights[k].mode != Mode::Avoid {
                 continue;
             }
             if let Some(h) = track {
                 self.tracks[k] = Some(h);
-                if ctx.events.len() == logged
-                    && let Some(cmd) = ctx.uavs[k].command
-                {
-                    ctx.commanded[k] = true;
-                    ctx.events.push(Event {
-                        t: ctx.t,
-                        kind: EventKind::Maneuver {
-                            uav: k,
-                            sense: cmd.sense,
-                            target_z: cmd.target_z,
-                        },
-                    });
+                if ctx.events.len() == logged {
+                    ctx.log_maneuver(k);
                 }
             }
             if let Some(h) = self.tracks[k] {

@@ -1,6 +1,6 @@
 //! No resolution: the UAVs fly their routes, so a run shows the conflicts a scenario holds.
 
-use super::{Resolver, StepContext};
+use super::{Decide, Resolver};
 
 /// The resolver that never acts.
 #[derive(Debug, Clone, Copy, Default)]
@@ -11,5 +11,5 @@ impl Resolver for NoResolution {
         "none"
     }
 
-    fn resolve(&mut self, _ctx: &mut StepContext<'_>) {}
+    fn resolve(&mut self, _ctx: &mut Decide<'_>) {}
 }

@@ -42,14 +42,14 @@
 //! the neighbours' own manoeuvres break the tie. MVP, which sums the corrections instead, fans
 //! such a group out at once.
 
-use super::maneuver::most_urgent_intruder;
-use super::mvp::{command_rate, responsibility, sense_of, time_to_goal};
-use super::{Resolver, StepContext};
+use super::common::most_urgent_intruder;
+use super::common::{command_rate, responsibility, sense_of, time_to_goal};
+use super::{Decide, Resolver};
 use crate::detect::{horizontal_cpa, interval_within};
 use crate::math::{EPS_SQ, Real, Vec3, horizontal};
-use crate::motion::{Mode, Uav, VerticalCommand};
-use crate::network::Traffic;
 use crate::params::Params;
+use crate::picture::Traffic;
+use crate::picture::{Flight, Mode, VerticalCommand};
 
 /// A change of vertical speed smaller than this (m/s) is not commanded.
 const MIN_CHANGE_MPS: Real = 1e-2;
@@ -164,7 +164,7 @@ pub enum VerticalHalfLine {
 /// O(1).
 pub fn orca_half_line(
     traffic: &Traffic,
-    uavs: &[Uav],
+    flights: &[Flight],
     a: usize,
     b: usize,
     params: &Params,
@@ -176,11 +176,11 @@ pub fn orca_half_line(
     // ends at the first arrival.
     let horizon = params
         .t_ta_s
-        .min(time_to_goal(traffic, uavs, a))
-        .min(time_to_goal(traffic, uavs, b));
+        .min(time_to_goal(traffic, flights, a))
+        .min(time_to_goal(traffic, flights, b));
     let (lo, hi) = vertical_velocity_obstacle(p, rel, radius, params.step_s, horizon)?;
     let t_cpa = horizontal_cpa(horizontal(p), horizontal(-rel)).t_cpa;
-    let share = responsibility(traffic, uavs, a, b, t_cpa).first;
+    let share = responsibility(traffic, flights, a, b, t_cpa).first;
     if share == 0.0 {
         return None;
     }
@@ -239,7 +239,7 @@ fn satisfies(constraints: &[VerticalHalfLine], v: Real) -> bool {
 }
 
 /// The vertical speed of `u`'s straight route to its goal: ORCA's preferred velocity.
-fn route_vertical_speed(u: &Uav) -> Real {
+fn route_vertical_speed(u: &Flight) -> Real {
     let d = u.goal - u.pos;
     u.speed * d.z.atan2(horizontal(d).length()).sin()
 }
@@ -257,9 +257,9 @@ impl Resolver for OrcaResolver {
     ///
     /// # Complexity
     /// O(a·n) for a UAVs in alert.
-    fn resolve(&mut self, ctx: &mut StepContext<'_>) {
+    fn resolve(&mut self, ctx: &mut Decide<'_>) {
         let p = ctx.params;
-        let n = ctx.uavs.len();
+        let n = ctx.flights.len();
         let mut commands = Vec::new();
         for k in 0..n {
             if !ctx.network.in_alert(k) {
@@ -270,9 +270,9 @@ impl Resolver for OrcaResolver {
             };
             let constraints: Vec<VerticalHalfLine> = (0..n)
                 .filter(|&b| b != k && ctx.traffic.active[b])
-                .filter_map(|b| orca_half_line(ctx.traffic, ctx.uavs, k, b, p))
+                .filter_map(|b| orca_half_line(ctx.traffic, ctx.flights, k, b, p))
                 .collect();
-            let uav = &ctx.uavs[k];
+            let uav = &ctx.flights[k];
             let z = uav.pos.z;
             let max_rate = uav.speed * p.pitch_max_rad.sin();
             let hard = (

@@ -31,14 +31,14 @@
 //! run into third UAVs with little warning: five to seven times the losses of separation
 //! (50 to 75 against 10 over six of the paper's 48-UAV random circles).
 
-use super::maneuver::{most_urgent_intruder, predicted_altitude};
-use super::mvp::{LEVEL_TIE_M, command_rate, responsibility};
-use super::{Resolver, StepContext};
+use super::common::{LEVEL_TIE_M, command_rate, responsibility};
+use super::common::{most_urgent_intruder, predicted_altitude};
+use super::{Decide, Resolver};
 use crate::detect::interval_within;
 use crate::math::{Real, Vec3};
-use crate::motion::{Mode, VerticalCommand};
 use crate::params::Params;
-use crate::sense::Sense;
+use crate::picture::Sense;
+use crate::picture::{Mode, VerticalCommand};
 
 /// One UAV's encounter with its most urgent intruder, as seen at the start of the step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,14 +63,14 @@ pub struct Encounter {
 }
 
 /// The encounter of UAV `k` with its most urgent alerting intruder, if it has one.
-pub fn encounter(ctx: &StepContext<'_>, k: usize) -> Option<Encounter> {
+pub fn encounter(ctx: &Decide<'_>, k: usize) -> Option<Encounter> {
     let p = ctx.params;
     let (j, g) = most_urgent_intruder(ctx.traffic, ctx.network, k, p)?;
     let r = ctx.traffic.pos[j] - ctx.traffic.pos[k];
     let v = ctx.traffic.vel[j] - ctx.traffic.vel[k];
     let flat = |x: Vec3| Vec3::new(x.x, x.y, 0.0);
     let radius = p.margin * p.dmod_m.max(p.separation_m);
-    let split = responsibility(ctx.traffic, ctx.uavs, k, j, g.cpa.t_cpa);
+    let split = responsibility(ctx.traffic, ctx.flights, k, j, g.cpa.t_cpa);
     let t_cpa = split.until_s;
     let t_close = interval_within(flat(r), flat(v), radius, p.t_net()).map_or(t_cpa, |(a, _)| a);
     Some(Encounter {
@@ -81,7 +81,7 @@ pub fn encounter(ctx: &StepContext<'_>, k: usize) -> Option<Encounter> {
         leaves_first: split.first == 0.0,
         t_close,
         intruder_z: ctx.traffic.pos[j].z,
-        intruder_z_cpa: predicted_altitude(&ctx.uavs[j], ctx.traffic.vel[j].z, t_cpa),
+        intruder_z_cpa: predicted_altitude(&ctx.flights[j], ctx.traffic.vel[j].z, t_cpa),
     })
 }
 
@@ -137,14 +137,14 @@ pub fn choose_sense(own_z: Real, max_rate: Real, e: &Encounter, p: &Params) -> S
 }
 
 /// The advisory of one encounter, or `None` when none is needed or none can be flown.
-fn advisory(ctx: &StepContext<'_>, e: &Encounter) -> Option<VerticalCommand> {
+fn advisory(ctx: &Decide<'_>, e: &Encounter) -> Option<VerticalCommand> {
     let p = ctx.params;
     if e.leaves_first {
         return None;
     }
-    let own = &ctx.uavs[e.own];
-    let other = &ctx.uavs[e.intruder];
-    let against = |u: &crate::motion::Uav, target: usize| {
+    let own = &ctx.flights[e.own];
+    let other = &ctx.flights[e.intruder];
+    let against = |u: &crate::picture::Flight, target: usize| {
         u.command
             .filter(|c| u.mode == Mode::Avoid && c.intruder == Some(target))
             .map(|c| c.sense)
@@ -191,8 +191,8 @@ impl Resolver for TcasResolver {
     ///
     /// # Complexity
     /// O(n·alerts) for the intruder lookups.
-    fn resolve(&mut self, ctx: &mut StepContext<'_>) {
-        let mut encounters: Vec<Encounter> = (0..ctx.uavs.len())
+    fn resolve(&mut self, ctx: &mut Decide<'_>) {
+        let mut encounters: Vec<Encounter> = (0..ctx.flights.len())
             .filter(|&k| ctx.network.in_alert(k))
             .filter_map(|k| encounter(ctx, k))
             .collect();

@@ -1,9 +1,17 @@
-//! The simulation: the resolution loop of Algorithm 1 over time (spec §7).
+//! The simulator, one host of the step (docs/spec.md §7): truth ([`Fleet`]), a [`Sensor`]
+//! that fills the picture, a [`Plant`] that applies commands and moves the fleet, and the
+//! resolution loop of Algorithm 1 over time with its record.
 
+mod fleet;
+mod plant;
 mod record;
 mod run;
-mod step;
+mod sensor;
+mod simulation;
 
-pub use record::{EdgeSpan, Event, EventKind, NetworkSnapshot, RunResult, TrajectoryRow};
+pub use fleet::{DuplicateId, Fleet, Uav};
+pub use plant::{Plant, StillAir};
+pub use record::{EdgeSpan, NetworkSnapshot, RunResult, TrajectoryRow};
 pub use run::run;
-pub use step::{Simulation, Step};
+pub use sensor::{PerfectSensor, Sensor};
+pub use simulation::{Simulation, Step};

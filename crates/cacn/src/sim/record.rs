@@ -5,9 +5,9 @@ use serde::Serialize;
 
 use crate::math::{Real, Vec3};
 use crate::metrics::Summary;
-use crate::motion::Mode;
 use crate::params::Params;
-use crate::sense::Sense;
+use crate::picture::Sense;
+use crate::picture::{Event, Mode};
 
 /// The state of one UAV at one step, with the paper's node attributes
 /// {UAV, velocity, position, angle, t, state, sense, strength, approaching time, time cost,
@@ -38,70 +38,6 @@ pub struct TrajectoryRow {
     pub time_cost_s: Real,
     /// Whether the UAV was chosen as a key node at this step.
     pub key_node: bool,
-}
-
-/// What happened, in `events.jsonl`.
-#[derive(Debug, Clone, PartialEq)]
-pub enum EventKind {
-    /// A traffic-alert episode of a pair begins.
-    Ta {
-        /// The pair (i, j), i < j.
-        pair: (usize, usize),
-    },
-    /// A traffic-alert episode of a pair ends: the first step at which the pair is no longer
-    /// in alert. An episode still open when the run stops has no end event.
-    TaEnd {
-        /// The pair (i, j), i < j.
-        pair: (usize, usize),
-    },
-    /// A key node was chosen in a collision space.
-    KeyNode {
-        /// The key UAV.
-        uav: usize,
-        /// The selection method's name.
-        method: String,
-        /// The UAVs of the collision space.
-        collision_space: Vec<usize>,
-    },
-    /// A resolution command.
-    Maneuver {
-        /// The commanded UAV.
-        uav: usize,
-        /// Climb or descend.
-        sense: Sense,
-        /// Target altitude (m).
-        target_z: Real,
-    },
-    /// A UAV starts back to its route.
-    Return {
-        /// The UAV.
-        uav: usize,
-    },
-    /// A loss-of-separation episode of a pair; `t` is when it begins.
-    Los {
-        /// The pair (i, j), i < j.
-        pair: (usize, usize),
-        /// The smallest 3D distance of the episode (m).
-        distance_m: Real,
-        /// How long it lasted (s).
-        duration_s: Real,
-        /// (S − d_min)/S.
-        severity: Real,
-    },
-    /// A UAV reached its goal.
-    Arrived {
-        /// The UAV.
-        uav: usize,
-    },
-}
-
-/// A timed event.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Event {
-    /// Time (s).
-    pub t: Real,
-    /// What happened.
-    pub kind: EventKind,
 }
 
 /// One episode of a threat-network edge: the pair was a potential threat (an edge, eq. 9-13)

@@ -5,12 +5,13 @@ use std::time::Instant;
 
 use rustc_hash::FxHashMap;
 
-use super::record::{EdgeSpan, Event, EventKind, NetworkSnapshot, RunResult, TrajectoryRow};
-use super::step::{Simulation, Step};
+use super::fleet::Uav;
+use super::record::{EdgeSpan, NetworkSnapshot, RunResult, TrajectoryRow};
+use super::simulation::{Simulation, Step};
 use crate::math::Real;
 use crate::metrics::Summary;
-use crate::motion::Uav;
 use crate::network::BroadPhase;
+use crate::picture::{Event, EventKind};
 use crate::resolve::Resolver;
 use crate::scenario::Scenario;
 
@@ -72,7 +73,7 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
     let max_steps = (params.max_time_s / dt).ceil() as usize;
     let th = crate::detect::AlertThresholds::from_params(params);
 
-    while sim.steps() < max_steps && sim.uavs().iter().any(Uav::is_active) {
+    while sim.steps() < max_steps && sim.uavs().iter().any(|u| u.is_active()) {
         let t = sim.t();
         sim.plan();
         let clock = Instant::now();
@@ -98,8 +99,8 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         let snapshot_before =
             (first_alert.is_none() && !step.network.alerts.is_empty()).then(|| NetworkSnapshot {
                 t,
-                positions: step.traffic.pos.clone(),
-                active: step.traffic.active.clone(),
+                positions: sim.picture().traffic().pos.clone(),
+                active: sim.picture().traffic().active.clone(),
                 edges: step.network.graph.edges().collect(),
                 alerts: step.network.alerts.iter().copied().collect(),
                 collision_space: Vec::new(),
@@ -110,9 +111,8 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
         sim.resolve(&mut step, resolver);
         sim.returns(&mut step);
         resolve_s += clock.elapsed().as_secs_f64();
-        let Step {
-            traffic,
-            network,
+        let Step { network, decision } = step;
+        let crate::step::Decision {
             events: step_events,
             key_nodes,
             rtf_samples: step_rtf,
@@ -120,7 +120,8 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
             reversals: step_reversals,
             key_nodes_in_alert: step_key_in_alert,
             ..
-        } = step;
+        } = decision;
+        let traffic = sim.picture().traffic();
         reversals += step_reversals;
         key_in_alert += step_key_in_alert;
         for e in &step_events {

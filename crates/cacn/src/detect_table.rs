@@ -30,12 +30,13 @@
 
 use std::io::{self, Write};
 
-use super::alert::{AlertThresholds, PairGeometry};
-use super::daa::DaaTrace;
+use crate::detect::{AlertThresholds, DaaTrace, PairGeometry};
 use crate::geo::Ellipsoid;
 use crate::math::{Real, Vec3, horizontal};
-use crate::motion::Uav;
+use crate::network::BroadPhase;
+use crate::resolve::NoResolution;
 use crate::scenario::Scenario;
+use crate::sim::Simulation;
 
 /// The CSV header of the table, in column order.
 pub const DETECT_CSV_HEADER: &str =
@@ -226,7 +227,7 @@ pub fn write_detect_csv<W: Write + ?Sized>(rows: &[DetectRow], w: &mut W) -> io:
 
 /// The table of a `.daa` trace: at each time, in time order, the ownship against every other
 /// aircraft in file order, in the tangent plane of `earth` at the ownship
-/// ([`DaaSnapshot::local_states`](super::DaaSnapshot::local_states)). Use
+/// ([`DaaSnapshot::local_states`](crate::detect::DaaSnapshot::local_states)). Use
 /// [`Ellipsoid::DAIDALUS_SPHERE`] to reproduce DAIDALUS's numbers, [`Ellipsoid::WGS84`] for
 /// the exact geometry of WGS-84 positions (ranges differ by up to about 0.3%).
 ///
@@ -332,44 +333,42 @@ pub fn each_scenario_row(
         return Ok(());
     }
     let max_steps = (params.max_time_s / dt).ceil().max(0.0) as u64;
-    let mut uavs: Vec<Uav> = scenario
-        .uavs
-        .iter()
-        .enumerate()
-        .map(|(i, u)| Uav::new(u.start, u.goal, scenario.speed_of(i), params))
-        .collect();
+    // The simulator's own schedule with no resolution: the same guidance, the same steps.
+    let mut sim = Simulation::new(scenario, BroadPhase::Grid);
+    let mut resolver = NoResolution;
     let mut step = 0u64;
-    while step < max_steps && uavs.iter().any(Uav::is_active) {
-        let t = step as Real * dt;
-        for u in uavs.iter_mut().filter(|u| u.is_active()) {
-            u.plan_step(params);
-        }
-        let vel: Vec<Vec3> = uavs.iter().map(Uav::velocity).collect();
-        for i in 0..uavs.len() {
-            if !uavs[i].is_active() {
+    while step < max_steps && sim.fleet().any_active() {
+        let t = sim.t();
+        sim.plan();
+        let mut decided = sim.detect();
+        let traffic = sim.picture().traffic();
+        let n = traffic.len();
+        for i in 0..n {
+            if !traffic.active[i] {
                 continue;
             }
-            for j in i + 1..uavs.len() {
-                if !uavs[j].is_active() {
+            for j in i + 1..n {
+                if !traffic.active[j] {
                     continue;
                 }
-                let r = uavs[j].pos - uavs[i].pos;
-                let reach = th.t_ta_s * (vel[i].length() + vel[j].length()) + th.dmod_m;
+                let (vi, vj) = (traffic.vel[i], traffic.vel[j]);
+                let r = traffic.pos[j] - traffic.pos[i];
+                let reach = th.t_ta_s * (vi.length() + vj.length()) + th.dmod_m;
                 if horizontal(r).length() <= reach {
                     f(DetectRow::new(
                         t,
                         scenario.uavs[i].id.as_str(),
                         scenario.uavs[j].id.as_str(),
                         r,
-                        vel[j] - vel[i],
+                        vj - vi,
                         th,
                     ))?;
                 }
             }
         }
-        for u in uavs.iter_mut() {
-            u.advance(t, params);
-        }
+        sim.resolve(&mut decided, &mut resolver);
+        sim.returns(&mut decided);
+        sim.advance();
         step += 1;
     }
     Ok(())

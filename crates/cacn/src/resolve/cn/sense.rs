@@ -1,48 +1,11 @@
 //! Sense selection (eq. 15-18): climb or descend for the key UAV.
 
-use serde::{Deserialize, Serialize};
-
-/// The direction of a flight-level change.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Sense {
-    /// Up (+1).
-    Climb,
-    /// Down (−1).
-    Descend,
-}
-
-impl Sense {
-    /// +1 for climb, −1 for descend.
-    pub fn sign(self) -> f64 {
-        match self {
-            Sense::Climb => 1.0,
-            Sense::Descend => -1.0,
-        }
-    }
-
-    /// The name used in output files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Sense::Climb => "climb",
-            Sense::Descend => "descend",
-        }
-    }
-
-    /// The other sense.
-    pub fn opposite(self) -> Sense {
-        match self {
-            Sense::Climb => Sense::Descend,
-            Sense::Descend => Sense::Climb,
-        }
-    }
-}
-
+use super::maneuver::{Surroundings, commanded_velocity};
 use crate::math::Real;
-use crate::motion::{Uav, VerticalCommand};
-use crate::network::{Graph, ThreatNetwork, Traffic};
+use crate::network::{Graph, ThreatNetwork};
 use crate::params::{Params, SenseRule};
-use crate::resolve::maneuver::{Surroundings, commanded_velocity};
+use crate::picture::Traffic;
+use crate::picture::{Flight, Sense, VerticalCommand};
 
 /// The three terms of the objective for one sense, before and after normalisation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,14 +56,14 @@ pub struct SpaceView<'a> {
 fn predicted_network(
     traffic: &Traffic,
     network: &ThreatNetwork,
-    uavs: &[Uav],
+    flights: &[Flight],
     k: usize,
     space: &SpaceView<'_>,
     cmd: &VerticalCommand,
     params: &Params,
 ) -> Graph {
-    let vel_k = commanded_velocity(&uavs[k], cmd, params);
-    let level_k = (cmd.target_z - uavs[k].pos.z).abs() / cmd.rate_mps;
+    let vel_k = commanded_velocity(&flights[k], cmd, params);
+    let level_k = (cmd.target_z - flights[k].pos.z).abs() / cmd.rate_mps;
     // k's edges against everyone (new encounters included), found through the broad phase.
     let k_edges = network.predicted_edges(traffic, k, vel_k, level_k, params);
     let members = space.members;
@@ -198,18 +161,18 @@ fn normalised(a: Real, b: Real) -> (Real, Real) {
 pub fn select_sense(
     traffic: &Traffic,
     network: &ThreatNetwork,
-    uavs: &[Uav],
+    flights: &[Flight],
     k: usize,
     space: &[usize],
     t: Real,
     params: &Params,
 ) -> SenseDecision {
-    let around = Surroundings::of(traffic, network, uavs, k, params);
+    let around = Surroundings::of(traffic, network, flights, k, params);
     let view = SpaceView {
         members: space,
         graph: None,
     };
-    select_sense_in(&around, traffic, network, uavs, &view, t, params)
+    select_sense_in(&around, traffic, network, flights, &view, t, params)
 }
 
 /// [`select_sense`] for the key UAV of `around`, its surroundings already found.
@@ -217,12 +180,12 @@ pub fn select_sense_in(
     around: &Surroundings,
     traffic: &Traffic,
     network: &ThreatNetwork,
-    uavs: &[Uav],
+    flights: &[Flight],
     space: &SpaceView<'_>,
     t: Real,
     params: &Params,
 ) -> SenseDecision {
-    select_sense_with(around, traffic, network, uavs, space, t, params, None)
+    select_sense_with(around, traffic, network, flights, space, t, params, None)
 }
 
 /// [`select_sense_in`], with the objective replaced by a coin's choice when `coin` is given
@@ -240,7 +203,7 @@ pub fn select_sense_with(
     around: &Surroundings,
     traffic: &Traffic,
     network: &ThreatNetwork,
-    uavs: &[Uav],
+    flights: &[Flight],
     space: &SpaceView<'_>,
     t: Real,
     params: &Params,
@@ -249,11 +212,11 @@ pub fn select_sense_with(
     let k = around.k;
     let intruder = around.intruder;
     let eval = |sense: Sense| {
-        let planned = around.plan(&uavs[k], sense, t, params);
+        let planned = around.plan(&flights[k], sense, t, params);
         let command = planned.map(|p| p.command);
         let (z, r, c) = match &command {
             Some(cmd) => terms(
-                &predicted_network(traffic, network, uavs, k, space, cmd, params),
+                &predicted_network(traffic, network, flights, k, space, cmd, params),
                 traffic,
                 k,
                 space.members,
@@ -338,7 +301,7 @@ pub fn select_sense_with(
     };
     let mut command = match (sense, climb.command, descend.command) {
         (Sense::Climb, Some(c), _) | (Sense::Descend, _, Some(c)) => c,
-        _ => band_edge_command(&uavs[k], intruder.map(|(j, _)| j), t, params),
+        _ => band_edge_command(&flights[k], intruder.map(|(j, _)| j), t, params),
     };
     // Under the safety rule, levelling off is the third option, taken when the sense chosen
     // would swap levels with a manoeuvring UAV (both senses cross, or the other is closed).
@@ -349,7 +312,7 @@ pub fn select_sense_with(
             &descend
         };
         if chosen.command.is_some() && chosen.crossing {
-            let hold = around.hold(&uavs[k], t, params);
+            let hold = around.hold(&flights[k], t, params);
             if hold.violation_m <= chosen.violation_m {
                 command = hold.command;
             }
@@ -366,7 +329,7 @@ pub fn select_sense_with(
 /// descending would cross one of them); squeezed against the floor or the ceiling, fly to the
 /// edge of the band with more room.
 fn band_edge_command(
-    uav: &Uav,
+    uav: &Flight,
     intruder: Option<usize>,
     t: Real,
     params: &Params,
@@ -401,7 +364,7 @@ fn band_edge_command(
 mod tests {
     use super::*;
     use crate::math::Vec3;
-    use crate::motion::Uav;
+    use crate::picture::Flight;
 
     /// Key UAV 0 at 100 m meets UAV 1 head-on; UAVs 2..7 are far away in the collision space,
     /// `below` of them lower than UAV 0 and the rest higher, so the network terms tie and the
@@ -411,15 +374,15 @@ mod tests {
         above: usize,
         z0: f64,
         params: &Params,
-    ) -> (Vec<Uav>, Traffic, ThreatNetwork) {
-        let mut uavs = vec![
-            Uav::new(
+    ) -> (Vec<Flight>, Traffic, ThreatNetwork) {
+        let mut flights = vec![
+            Flight::new(
                 Vec3::new(0.0, 0.0, z0),
                 Vec3::new(3000.0, 0.0, z0),
                 10.0,
                 params,
             ),
-            Uav::new(
+            Flight::new(
                 Vec3::new(900.0, 0.0, z0),
                 Vec3::new(-2000.0, 0.0, z0),
                 10.0,
@@ -433,25 +396,25 @@ mod tests {
                 z0 + 20.0 + i as f64
             };
             let x = 50_000.0 + 1000.0 * i as f64;
-            uavs.push(Uav::new(
+            flights.push(Flight::new(
                 Vec3::new(x, 9000.0, z),
                 Vec3::new(x, 12000.0, z),
                 10.0,
                 params,
             ));
         }
-        let traffic = Traffic::from_uavs(&uavs);
+        let traffic = Traffic::from_uavs(&flights);
         let network = ThreatNetwork::build(&traffic, params);
-        (uavs, traffic, network)
+        (flights, traffic, network)
     }
 
     #[test]
     fn the_papers_example_two_below_three_above_descends() {
         let p = Params::default();
-        let (uavs, traffic, network) = setup(2, 3, 100.0, &p);
+        let (flights, traffic, network) = setup(2, 3, 100.0, &p);
         assert!(network.alerts.contains(&(0, 1)));
-        let space: Vec<usize> = (0..uavs.len()).collect();
-        let d = select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p);
+        let space: Vec<usize> = (0..flights.len()).collect();
+        let d = select_sense(&traffic, &network, &flights, 0, &space, 0.0, &p);
         assert_eq!(d.sense, Sense::Descend);
         let [climb, descend] = d.evaluations;
         assert!((climb.intruders - 3.0 / 6.0).abs() < 1e-12);
@@ -463,10 +426,10 @@ mod tests {
     #[test]
     fn three_below_two_above_climbs() {
         let p = Params::default();
-        let (uavs, traffic, network) = setup(3, 2, 100.0, &p);
-        let space: Vec<usize> = (0..uavs.len()).collect();
+        let (flights, traffic, network) = setup(3, 2, 100.0, &p);
+        let space: Vec<usize> = (0..flights.len()).collect();
         assert_eq!(
-            select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p).sense,
+            select_sense(&traffic, &network, &flights, 0, &space, 0.0, &p).sense,
             Sense::Climb
         );
     }
@@ -477,9 +440,9 @@ mod tests {
             min_altitude_m: 100.0,
             ..Params::default()
         };
-        let (uavs, traffic, network) = setup(2, 3, 100.0, &p);
-        let space: Vec<usize> = (0..uavs.len()).collect();
-        let d = select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p);
+        let (flights, traffic, network) = setup(2, 3, 100.0, &p);
+        let space: Vec<usize> = (0..flights.len()).collect();
+        let d = select_sense(&traffic, &network, &flights, 0, &space, 0.0, &p);
         assert_eq!(d.sense, Sense::Climb);
         assert!(d.evaluations[1].command.is_none());
         assert!(d.command.target_z >= 100.0 + p.margin * p.separation_m - 1e-9);
@@ -491,24 +454,24 @@ mod tests {
     #[test]
     fn a_sense_that_crosses_a_manoeuvring_partner_loses_to_one_that_does_not() {
         let p = Params::default();
-        let (mut uavs, _, _) = setup(2, 3, 100.0, &p);
-        uavs[1].mode = crate::motion::Mode::Avoid;
-        uavs[1].command = Some(VerticalCommand {
+        let (mut flights, _, _) = setup(2, 3, 100.0, &p);
+        flights[1].mode = crate::picture::Mode::Avoid;
+        flights[1].command = Some(VerticalCommand {
             sense: Sense::Descend,
             target_z: 80.0,
             rate_mps: 2.0,
             intruder: Some(0),
             issued_at: 0.0,
         });
-        uavs[1].plan_step(&p);
-        let traffic = Traffic::from_uavs(&uavs);
+        flights[1].plan_step(&p);
+        let traffic = Traffic::from_uavs(&flights);
         let network = ThreatNetwork::build(&traffic, &p);
         assert!(
             network.alerts.contains(&(0, 1)),
             "the pair must still alert"
         );
-        let space: Vec<usize> = (0..uavs.len()).collect();
-        let d = select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &p);
+        let space: Vec<usize> = (0..flights.len()).collect();
+        let d = select_sense(&traffic, &network, &flights, 0, &space, 0.0, &p);
         let [climb, descend] = d.evaluations;
         assert!(descend.crossing && !climb.crossing, "{d:#?}");
         assert_eq!(d.sense, Sense::Climb);
@@ -520,7 +483,7 @@ mod tests {
             },
             ..Params::default()
         };
-        let d = select_sense(&traffic, &network, &uavs, 0, &space, 0.0, &literal);
+        let d = select_sense(&traffic, &network, &flights, 0, &space, 0.0, &literal);
         assert_eq!(d.sense, Sense::Descend);
     }
 

@@ -1,17 +1,29 @@
-//! The paper's method (Algorithm 1, spec §7): per collision space, one key UAV at a time, a
-//! flight-level change in the sense the objective prefers, then re-prediction.
+//! The paper's method (Algorithm 1, docs/spec.md §7): per collision space, one key UAV at a
+//! time, a flight-level change in the sense the objective prefers, then re-prediction.
+//!
+//! In this folder: the loop ([`CnResolver`]), the sense objective of eq. 15-18 ([`sense`]),
+//! the manoeuvre of eq. 19 ([`maneuver`]) and the residual threat factor of eq. 20-21
+//! ([`rtf`]). The key-node methods of eq. 12-14 are [`crate::select`]'s.
+
+pub mod maneuver;
+pub mod rtf;
+pub mod sense;
+
+pub use rtf::residual_threat;
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::maneuver::{Surroundings, urgency};
-use super::{Resolver, StepContext};
+use self::maneuver::Surroundings;
+use self::sense::{SpaceView, select_sense_with};
+use super::common::urgency;
+use super::{Decide, Resolver};
 use crate::detect::AlertThresholds;
 use crate::math::Real;
-use crate::motion::{Mode, VerticalCommand};
 use crate::params::{CollisionSpaceRule, LoopRule, SenseRule};
+use crate::picture::Sense;
+use crate::picture::{Mode, VerticalCommand};
 use crate::select::{KeyNodeCache, KeyNodeMethod, select_key_node_cached};
-use crate::sense::{Sense, SpaceView, select_sense_with};
 
 /// How the key UAV's sense is decided once its options are scored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -73,14 +85,14 @@ impl Resolver for CnResolver {
     /// Eligible are the UAVs not yet commanded in this step, except those already avoiding
     /// whose command works (they have no alert): re-commanding them would only make the
     /// resolution flap.
-    fn resolve(&mut self, ctx: &mut StepContext<'_>) {
+    fn resolve(&mut self, ctx: &mut Decide<'_>) {
         let opts = ctx.params.cn;
         let th = AlertThresholds::from_params(ctx.params);
         // One cache per collision space met in this step (spaces change with every command,
         // and a later pass may come back to an earlier one).
         let mut caches: Vec<(Vec<usize>, KeyNodeCache)> = Vec::new();
-        let mut served = vec![false; ctx.uavs.len()];
-        let open = |ctx: &StepContext<'_>, served: &[bool], (a, b): (usize, usize)| {
+        let mut served = vec![false; ctx.flights.len()];
+        let open = |ctx: &Decide<'_>, served: &[bool], (a, b): (usize, usize)| {
             (!ctx.commanded[a] || !ctx.commanded[b])
                 && !(opts.loop_rule == LoopRule::OnePerSpace && (served[a] || served[b]))
         };
@@ -118,7 +130,8 @@ impl Resolver for CnResolver {
                     .iter()
                     .map(|&u| {
                         !ctx.commanded[u]
-                            && (ctx.uavs[u].mode != Mode::Avoid || ctx.network.in_alert(u))
+                            && ctx.is_cooperative(u)
+                            && (ctx.flights[u].mode != Mode::Avoid || ctx.network.in_alert(u))
                     })
                     .collect();
                 // Only unweighted contraction has anything worth keeping between passes.
@@ -142,7 +155,7 @@ impl Resolver for CnResolver {
                     continue;
                 };
                 let k = space[local];
-                let around = Surroundings::of(ctx.traffic, ctx.network, ctx.uavs, k, ctx.params);
+                let around = Surroundings::of(ctx.traffic, ctx.network, ctx.flights, k, ctx.params);
                 let kept = match opts.sense_rule {
                     SenseRule::Safety => keep_sense_command(ctx, &around),
                     SenseRule::Objective => None,
@@ -160,7 +173,7 @@ impl Resolver for CnResolver {
                         &around,
                         ctx.traffic,
                         ctx.network,
-                        ctx.uavs,
+                        ctx.flights,
                         &SpaceView {
                             members: &space,
                             graph: Some(&graph),
@@ -193,8 +206,8 @@ impl Resolver for CnResolver {
 /// clearly (1 m) less deep into a protected zone: as in TCAS, a sense is reversed only when the
 /// reversal resolves what the current sense cannot. Without
 /// this, a key UAV chosen at consecutive steps flaps between climb and descend.
-fn keep_sense_command(ctx: &StepContext<'_>, around: &Surroundings) -> Option<VerticalCommand> {
-    let uav = &ctx.uavs[around.k];
+fn keep_sense_command(ctx: &Decide<'_>, around: &Surroundings) -> Option<VerticalCommand> {
+    let uav = &ctx.flights[around.k];
     let previous = uav.command.filter(|_| uav.mode == Mode::Avoid)?;
     let plan = |sense| around.plan(uav, sense, ctx.t, ctx.params);
     // Only some branches need the hold; it scans every constraint, so it is made on demand.

@@ -1,39 +1,14 @@
 //! The manoeuvre (eq. 19, spec §6): the target flight level for a sense, the vertical-rate
 //! command that reaches it by the closest approach, and the test for going back to the route.
 
-use crate::detect::{AlertThresholds, PairGeometry, interval_within};
+use crate::detect::{PairGeometry, interval_within};
 use crate::math::{Real, horizontal};
-use crate::motion::{Mode, Uav, VerticalCommand, velocity_of};
-use crate::network::{ThreatNetwork, Traffic};
+use crate::network::ThreatNetwork;
 use crate::params::{Params, RateRule, TargetRule};
-use crate::sense::Sense;
-
-/// The intruder of `k` with the smallest time to act on: among its alerting partners the
-/// smallest modified tau (UAVs already inside DMOD first), else among its network neighbours.
-pub fn most_urgent_intruder(
-    traffic: &Traffic,
-    network: &ThreatNetwork,
-    k: usize,
-    params: &Params,
-) -> Option<(usize, PairGeometry)> {
-    let th = AlertThresholds::from_params(params);
-    let partners = network.alert_partners(k);
-    let candidates: Vec<usize> = if partners.is_empty() {
-        network.graph.neighbors(k).iter().map(|&(b, _)| b).collect()
-    } else {
-        partners
-    };
-    candidates
-        .into_iter()
-        .map(|j| (j, traffic.geometry(k, j, &th)))
-        .min_by(|(ja, a), (jb, b)| urgency(a).total_cmp(&urgency(b)).then(ja.cmp(jb)))
-}
-
-/// Time left to act on a pair: negative inside DMOD (already there), else modified tau, else
-/// the time of closest approach.
-pub fn urgency(g: &PairGeometry) -> Real {
-    g.tau_mod.unwrap_or(g.cpa.t_cpa)
-}
+use crate::picture::Sense;
+use crate::picture::Traffic;
+use crate::picture::{Flight, Mode, VerticalCommand, velocity_of};
+use crate::resolve::common::{most_urgent_intruder, predicted_altitude};
 
 /// A UAV whose altitude constrains k's flight-level change: while it is horizontally within
 /// the protected radius of k, its altitude spans `lo..=hi`.
@@ -57,27 +32,6 @@ pub struct LevelConstraint {
     pub committed: Option<Real>,
 }
 
-/// The altitude UAV `u` will have `t` seconds from now: its planned vertical speed, stopped at
-/// the level it is commanded to (avoiding) or at its route (returning), so a UAV about to level
-/// off is not extrapolated through the levels beyond.
-pub fn predicted_altitude(u: &Uav, vz: Real, t: Real) -> Real {
-    let linear = u.pos.z + vz * t;
-    let stop = match (u.mode, u.command) {
-        (Mode::Avoid, Some(c)) => Some(c.target_z),
-        (Mode::Return, Some(_)) => Some(u.route_altitude_at(u.pos)),
-        _ => None,
-    };
-    match stop {
-        Some(level)
-            if (level - u.pos.z) * vz >= 0.0
-                && (linear - u.pos.z).abs() > (level - u.pos.z).abs() =>
-        {
-            level
-        }
-        _ => linear,
-    }
-}
-
 /// The UAVs whose altitude matters for k's flight-level change: those that are, or will be
 /// within the look-ahead, horizontally closer to k than the protected radius
 /// max(DMOD, S)·m, with their altitude range over that time, ascending.
@@ -92,7 +46,7 @@ pub fn predicted_altitude(u: &Uav, vz: Real, t: Real) -> Real {
 pub fn level_constraints(
     traffic: &Traffic,
     network: &ThreatNetwork,
-    uavs: &[Uav],
+    flights: &[Flight],
     k: usize,
     params: &Params,
 ) -> Vec<LevelConstraint> {
@@ -109,8 +63,8 @@ pub fn level_constraints(
         let Some((t_in, t_out)) = interval_within(flat(r), flat(v), radius, params.t_net()) else {
             return;
         };
-        let za = predicted_altitude(&uavs[j], traffic.vel[j].z, t_in);
-        let zb = predicted_altitude(&uavs[j], traffic.vel[j].z, t_out);
+        let za = predicted_altitude(&flights[j], traffic.vel[j].z, t_in);
+        let zb = predicted_altitude(&flights[j], traffic.vel[j].z, t_out);
         out.push(LevelConstraint {
             uav: j,
             lo: za.min(zb),
@@ -121,7 +75,7 @@ pub fn level_constraints(
             committed: partners
                 .binary_search(&j)
                 .is_ok()
-                .then(|| committed_level(&uavs[j]))
+                .then(|| committed_level(&flights[j]))
                 .flatten(),
         });
     });
@@ -175,7 +129,7 @@ pub fn target_altitude(
 
 /// The level UAV `u` flies to under a vertical command: its target while avoiding, its route
 /// while returning; `None` in straight flight.
-fn committed_level(u: &Uav) -> Option<Real> {
+fn committed_level(u: &Flight) -> Option<Real> {
     match (u.mode, u.command) {
         (Mode::Avoid, Some(c)) => Some(c.target_z),
         (Mode::Return, Some(_)) => Some(u.route_altitude_at(u.pos)),
@@ -293,14 +247,14 @@ impl Surroundings {
     pub fn of(
         traffic: &Traffic,
         network: &ThreatNetwork,
-        uavs: &[Uav],
+        flights: &[Flight],
         k: usize,
         params: &Params,
     ) -> Self {
         Self {
             k,
             intruder: most_urgent_intruder(traffic, network, k, params),
-            constraints: level_constraints(traffic, network, uavs, k, params),
+            constraints: level_constraints(traffic, network, flights, k, params),
         }
     }
 
@@ -315,7 +269,7 @@ impl Surroundings {
     /// Returns `None` when the sense is blocked by the floor or the ceiling.
     pub fn plan(
         &self,
-        uav: &Uav,
+        uav: &Flight,
         sense: Sense,
         t: Real,
         params: &Params,
@@ -373,7 +327,7 @@ impl Surroundings {
     /// beside climb and descend when neither can be flown cleanly. Its sense is that of the
     /// vertical motion it stops (descend when level). It crosses nobody; its violation is how
     /// deep the level now lies in the protected zone of the worst constraining UAV.
-    pub fn hold(&self, uav: &Uav, t: Real, params: &Params) -> PlannedCommand {
+    pub fn hold(&self, uav: &Flight, t: Real, params: &Params) -> PlannedCommand {
         let z_k = uav.pos.z;
         let gap = params.margin * params.separation_m;
         let rate = (uav.speed * params.pitch_max_rad.sin()).max(Real::MIN_POSITIVE);
@@ -405,72 +359,25 @@ impl Surroundings {
 pub fn vertical_command(
     traffic: &Traffic,
     network: &ThreatNetwork,
-    uavs: &[Uav],
+    flights: &[Flight],
     k: usize,
     sense: Sense,
     t: Real,
     params: &Params,
 ) -> Option<PlannedCommand> {
-    Surroundings::of(traffic, network, uavs, k, params).plan(&uavs[k], sense, t, params)
+    Surroundings::of(traffic, network, flights, k, params).plan(&flights[k], sense, t, params)
 }
 
 /// The velocity k would fly under `cmd` once its pitch has settled (for predictions).
-pub fn commanded_velocity(uav: &Uav, cmd: &VerticalCommand, params: &Params) -> crate::math::Vec3 {
+pub fn commanded_velocity(
+    uav: &Flight,
+    cmd: &VerticalCommand,
+    params: &Params,
+) -> crate::math::Vec3 {
     let vz = cmd.sense.sign() * cmd.rate_mps;
     let pitch = (vz / uav.speed)
         .clamp(-1.0, 1.0)
         .asin()
         .clamp(-params.pitch_max_rad, params.pitch_max_rad);
     velocity_of(uav.speed, uav.heading, pitch)
-}
-
-/// Whether UAV `k`, now avoiding, may start back to its route (spec §6): it has no alert, its
-/// intruder is past its closest approach (or will pass at least m·S away horizontally) and at
-/// least S away, and flying the return raises no alert with anyone.
-pub fn may_return(
-    traffic: &Traffic,
-    network: &ThreatNetwork,
-    uavs: &[Uav],
-    k: usize,
-    params: &Params,
-) -> bool {
-    let uav = &uavs[k];
-    let Some(cmd) = uav.command else {
-        return true;
-    };
-    if uav.mode != Mode::Avoid || network.in_alert(k) {
-        return false;
-    }
-    if let Some(j) = cmd.intruder
-        && traffic.active[j]
-    {
-        let r = traffic.pos[j] - traffic.pos[k];
-        let v = traffic.vel[j] - traffic.vel[k];
-        // Past the closest approach, or passing wide: UAVs on near-parallel routes close so
-        // slowly that "diverging" alone would hold both to their goals.
-        let cpa = crate::detect::horizontal_cpa(horizontal(r), horizontal(v));
-        let clear = !cpa.closing || cpa.d_cpa >= params.margin * params.separation_m;
-        if !clear || r.length() < params.separation_m {
-            return false;
-        }
-    }
-    let mut trial = uav.clone();
-    trial.mode = Mode::Return;
-    trial.plan_step(params);
-    let vel_k = trial.velocity();
-    let level_k = trial.time_to_level();
-    let th = AlertThresholds::from_params(params);
-    // An alert needs the pair within DMOD horizontally or closing to it within T_TA, so the
-    // broad phase's candidates for that reach hold every UAV the return could alert.
-    let speed_k = horizontal(vel_k).length();
-    let mut alert = false;
-    network.for_each_candidate(traffic, k, speed_k, params.dmod_m, params.t_ta_s, |j| {
-        if alert {
-            return;
-        }
-        let (r, v) = (traffic.pos[j] - traffic.pos[k], traffic.vel[j] - vel_k);
-        alert = network.pair_may_interact(j, k, r, v, params.t_ta_s, params)
-            && traffic.geometry_as(k, vel_k, level_k, j, &th).ta;
-    });
-    !alert
 }

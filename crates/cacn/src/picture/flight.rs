@@ -1,60 +1,20 @@
-//! UAV motion (eq. 1-3, 19): constant speed, heading and pitch; the pitch bound and the
-//! pitch-rate limit; straight routes from start to goal; a floor and a ceiling.
+//! The flight model of a track (eq. 1-3, 19): constant speed, heading and pitch; the pitch
+//! bound and the pitch-rate limit; straight routes from start to goal; a floor and a ceiling.
+//! The same model is the simulator's truth (`sim::Uav` wraps one) and, in the picture, the
+//! prediction of what a track will fly: a resolver re-plans a track's step with it to see
+//! where a command takes it.
 //!
 //! Resolution only ever changes a UAV's pitch (a flight-level change, spec §1): heading and
 //! speed magnitude stay, so the horizontal speed `v cos φ` drops while climbing or descending,
 //! which is where the extra flight time of the paper's Fig. 7 comes from.
 
-use serde::{Deserialize, Serialize};
-
+use super::command::{Mode, Sense, VerticalCommand};
 use crate::math::{Real, Vec3, horizontal};
 use crate::params::Params;
-use crate::sense::Sense;
 
-/// What a UAV is doing, as written in the `mode` column of `trajectories.csv`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Mode {
-    /// Flying its straight route.
-    Cruise,
-    /// Flying a resolution command: toward (or holding) a target altitude.
-    Avoid,
-    /// Going back to the route's altitude after a resolution.
-    Return,
-    /// Reached its goal; out of the airspace.
-    Arrived,
-}
-
-impl Mode {
-    /// The name used in output files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Mode::Cruise => "cruise",
-            Mode::Avoid => "avoid",
-            Mode::Return => "return",
-            Mode::Arrived => "arrived",
-        }
-    }
-}
-
-/// A vertical resolution command: change flight level to `target_z` at most at `rate_mps`.
+/// The kinematic state of one UAV, its route and its intent (mode and command in force).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VerticalCommand {
-    /// Climb or descend.
-    pub sense: Sense,
-    /// The target altitude z* (m).
-    pub target_z: Real,
-    /// The largest vertical speed used to reach it, and later to return (m/s, positive).
-    pub rate_mps: Real,
-    /// Index of the intruder the command was computed against (the most urgent one).
-    pub intruder: Option<usize>,
-    /// Time the command was issued (s).
-    pub issued_at: Real,
-}
-
-/// The kinematic state of one UAV and its route.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Uav {
+pub struct Flight {
     /// Position (m).
     pub pos: Vec3,
     /// Speed magnitude |v| (m/s), constant.
@@ -80,13 +40,9 @@ pub struct Uav {
     /// Sense reversals of the current encounter: commands whose sense differs from the one in
     /// force, since the UAV last left its route. Back on the route, it starts again from 0.
     pub reversals: u32,
-    /// Time of arrival at the goal (s).
-    pub arrived_at: Option<Real>,
-    /// Distance flown so far (m).
-    pub path_length: Real,
 }
 
-impl Uav {
+impl Flight {
     /// A UAV at the start of its route, heading and pitched toward its goal (eq. 1), the
     /// pitch clamped to the bound (eq. 2).
     pub fn new(start: Vec3, goal: Vec3, speed: Real, params: &Params) -> Self {
@@ -107,8 +63,6 @@ impl Uav {
             mode: Mode::Cruise,
             command: None,
             reversals: 0,
-            arrived_at: None,
-            path_length: 0.0,
         }
     }
 
@@ -126,7 +80,7 @@ impl Uav {
         self.time_to_level_at(self.velocity().z)
     }
 
-    /// [`Uav::time_to_level`] for a known vertical speed `vz` (saves recomputing the velocity).
+    /// [`Flight::time_to_level`] for a known vertical speed `vz` (saves recomputing the velocity).
     pub fn time_to_level_at(&self, vz: Real) -> Real {
         let level = match (self.mode, self.command) {
             (Mode::Avoid, Some(c)) => c.target_z,
@@ -276,43 +230,6 @@ impl Uav {
         }
         self.speed * self.pitch.cos() * d.z / len_h
     }
-
-    /// Advances one step of `dt` seconds at the planned velocity (eq. 1, 19); marks arrival
-    /// when the goal is within one step, with the exact arrival time.
-    pub fn advance(&mut self, t: Real, params: &Params) {
-        if self.mode == Mode::Arrived {
-            return;
-        }
-        let dt = params.step_s;
-        self.pitch_flown = self.pitch;
-        let to_goal = self.goal - self.pos;
-        let remaining = to_goal.length();
-        // Within a step of the goal, or within a step of it horizontally and three separations
-        // vertically (the goal region), the UAV has arrived: a UAV held off its level by traffic
-        // near its goal would otherwise circle over it.
-        let over_goal = horizontal(to_goal).length() <= self.speed * dt
-            && to_goal.z.abs() <= 3.0 * params.separation_m;
-        if remaining <= self.speed * dt || over_goal {
-            // The UAV ends at its goal, altitude included, and the last leg counts at cruise
-            // speed: over the goal but off its altitude (held off its level by traffic, or
-            // the last partial step of a climbing route), it would otherwise "arrive" short
-            // of the route's length, before its nominal time (a negative extra time).
-            let last = to_goal;
-            self.path_length += last.length();
-            self.pos += last;
-            self.arrived_at = Some(t + last.length() / self.speed);
-            self.mode = Mode::Arrived;
-            self.command = None;
-            return;
-        }
-        let step = self.velocity() * dt;
-        self.pos += step;
-        self.pos.z = self
-            .pos
-            .z
-            .clamp(params.min_altitude_m, params.max_altitude_m);
-        self.path_length += step.length();
-    }
 }
 
 /// asin(x), without the libm call at ±0, where it is ±0 exactly: level flight is most of it.
@@ -348,116 +265,109 @@ fn approach_rate(err: Real, rate: Real, dt: Real, braking: Real) -> Real {
             .min((2.0 * braking * err.abs()).sqrt())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// What [`Flight::command`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Commanded {
+    /// The command equals the one in force (same sense, target within 1 m): kept, nothing
+    /// re-planned, so a persisting alert does not inflate the count of manoeuvres.
+    Kept,
+    /// The command is in force and the step re-planned.
+    Flown {
+        /// Whether it reverses the sense in force of a UAV still in its encounter (avoiding
+        /// or returning).
+        reversal: bool,
+    },
+}
 
-    fn params() -> Params {
-        Params::default()
-    }
-
-    #[test]
-    fn level_route_keeps_altitude_and_arrives_on_time() {
-        let p = params();
-        let mut u = Uav::new(
-            Vec3::new(0.0, 0.0, 100.0),
-            Vec3::new(1000.0, 0.0, 100.0),
-            10.0,
-            &p,
-        );
-        let mut t = 0.0;
-        while u.is_active() {
-            u.plan_step(&p);
-            u.advance(t, &p);
-            t += p.step_s;
-            assert!((u.pos.z - 100.0).abs() < 1e-9);
-        }
-        assert!((u.arrived_at.unwrap() - 100.0).abs() < 1e-9);
-        assert!((u.path_length - 1000.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn pitch_rate_limit_is_respected() {
-        let p = Params {
-            pitch_rate_max_rad_s: 0.1,
-            ..params()
+impl Flight {
+    /// The flight a host knows only from an observation: position and velocity (speed,
+    /// heading and pitch from it, eq. 1 inverted), flying `route`, cruising. A live host with no
+    /// flight plan gives the straight leg ahead on the current ground track.
+    pub fn observed(pos: Vec3, vel: Vec3, start: Vec3, goal: Vec3) -> Self {
+        let speed = vel.length();
+        let heading = vel.y.atan2(vel.x);
+        let pitch = if speed > 0.0 {
+            (vel.z / speed).clamp(-1.0, 1.0).asin()
+        } else {
+            0.0
         };
-        let mut u = Uav::new(
-            Vec3::new(0.0, 0.0, 100.0),
-            Vec3::new(5000.0, 0.0, 100.0),
-            10.0,
-            &p,
-        );
-        u.mode = Mode::Avoid;
-        u.command = Some(VerticalCommand {
-            sense: Sense::Climb,
-            target_z: 300.0,
-            rate_mps: 10.0,
-            intruder: None,
-            issued_at: 0.0,
-        });
-        let mut prev = u.pitch;
-        for _ in 0..20 {
-            u.plan_step(&p);
-            assert!((u.pitch - prev).abs() <= 0.1 + 1e-12);
-            assert!(u.pitch <= p.pitch_max_rad + 1e-12);
-            prev = u.pitch;
-            u.advance(0.0, &p);
+        Self {
+            pos,
+            speed,
+            heading,
+            pitch,
+            pitch_flown: pitch,
+            track_override: None,
+            start,
+            goal,
+            mode: Mode::Cruise,
+            command: None,
+            reversals: 0,
         }
     }
 
-    #[test]
-    fn a_descent_never_goes_below_the_floor() {
-        let p = Params {
-            min_altitude_m: 90.0,
-            ..params()
-        };
-        let mut u = Uav::new(
-            Vec3::new(0.0, 0.0, 100.0),
-            Vec3::new(5000.0, 0.0, 100.0),
-            10.0,
-            &p,
-        );
-        u.mode = Mode::Avoid;
-        u.command = Some(VerticalCommand {
-            sense: Sense::Descend,
-            target_z: 0.0,
-            rate_mps: 7.0,
-            intruder: None,
-            issued_at: 0.0,
-        });
-        for _ in 0..10 {
-            u.plan_step(&p);
-            u.advance(0.0, &p);
-            assert!(u.pos.z >= 90.0 - 1e-9, "z = {}", u.pos.z);
+    /// Puts the flight on `cmd` and re-plans its step, unless `cmd` is the command in force.
+    /// A command of another sense than the one in force, while still in the encounter, is a
+    /// reversal; the count restarts against another intruder (an encounter is the pair).
+    pub fn command(&mut self, cmd: VerticalCommand, params: &Params) -> Commanded {
+        let same = self.mode == Mode::Avoid
+            && self
+                .command
+                .is_some_and(|c| c.sense == cmd.sense && (c.target_z - cmd.target_z).abs() < 1.0);
+        if same {
+            return Commanded::Kept;
         }
-        assert!((u.pos.z - 90.0).abs() < 1e-9);
+        // The sense in force: the command's while avoiding, the way back while returning.
+        let in_force = self.command.and_then(|c| match self.mode {
+            Mode::Avoid => Some(c.sense),
+            Mode::Return if self.route_altitude_at(self.pos) > self.pos.z => Some(Sense::Climb),
+            Mode::Return => Some(Sense::Descend),
+            _ => None,
+        });
+        let mut reversal = false;
+        if let Some(c) = self.command
+            && in_force.is_some_and(|s| s != cmd.sense)
+            && (cmd.target_z - self.pos.z).abs() >= 1.0
+        {
+            self.reversals = if c.intruder == cmd.intruder {
+                self.reversals + 1
+            } else {
+                0
+            };
+            reversal = true;
+        }
+        self.mode = Mode::Avoid;
+        self.command = Some(cmd);
+        self.plan_step(params);
+        Commanded::Flown { reversal }
     }
 
-    #[test]
-    fn return_regains_the_route_altitude_then_cruises() {
-        let p = params();
-        let mut u = Uav::new(
-            Vec3::new(0.0, 0.0, 100.0),
-            Vec3::new(5000.0, 0.0, 100.0),
-            10.0,
-            &p,
-        );
-        u.pos.z = 60.0;
-        u.mode = Mode::Return;
-        u.command = Some(VerticalCommand {
-            sense: Sense::Descend,
-            target_z: 60.0,
-            rate_mps: 1.0,
-            intruder: None,
-            issued_at: 0.0,
-        });
-        for _ in 0..60 {
-            u.plan_step(&p);
-            u.advance(0.0, &p);
+    /// Holds `track_rad` instead of the heading to the goal while avoiding (the guidance keeps
+    /// it until the flight leaves the avoid mode).
+    pub fn hold_track(&mut self, track_rad: Real) {
+        self.track_override = Some(track_rad);
+        self.heading = track_rad;
+    }
+
+    /// Starts back to the route's altitude and re-plans the step.
+    pub fn start_return(&mut self, params: &Params) {
+        self.mode = Mode::Return;
+        self.plan_step(params);
+    }
+
+    /// Applies a resolver's command (what a host's plant does, and what the picture's
+    /// prediction does within a step).
+    pub fn apply(&mut self, cmd: &super::Command, params: &Params) -> Commanded {
+        match *cmd {
+            super::Command::Vertical(c) => self.command(c, params),
+            super::Command::Track { track_rad } => {
+                self.hold_track(track_rad);
+                Commanded::Flown { reversal: false }
+            }
+            super::Command::Return => {
+                self.start_return(params);
+                Commanded::Flown { reversal: false }
+            }
         }
-        u.plan_step(&p);
-        assert_eq!(u.mode, Mode::Cruise);
-        assert!((u.pos.z - 100.0).abs() < 1e-6);
     }
 }

@@ -1,0 +1,246 @@
+//! The airspace picture: what every algorithm sees, and what it says back.
+//!
+//! Detection, the threat network, key-node selection, sense choice and every resolver read a
+//! [`Picture`] — per track its position, velocity, intent where known (mode, command in force,
+//! route) and whether it is cooperative — and answer with [`Command`]s. None of them sees a
+//! host's truth: the simulator fills the picture through a sensor and applies the commands
+//! through a plant, a live service fills it from telemetry and sends the commands out.
+//!
+//! Within one decision a command also updates the picture (the commanded track re-plans its
+//! step with the [`Flight`] model, eq. 19), so the next choice of the same step sees it: the
+//! picture a decision ends with is the predicted one.
+//!
+//! # Examples
+//! ```
+//! use cacn::math::Vec3;
+//! use cacn::picture::{Intent, Picture, Route, Track, TrackId};
+//! let mut picture = Picture::new(0.0);
+//! let east = Route { start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0) };
+//! let a = picture.push(
+//!     Track::new(TrackId(7), Vec3::new(0.0, 0.0, 100.0), Vec3::new(10.0, 0.0, 0.0))
+//!         .with_intent(Intent::cruise(east)),
+//! );
+//! let b = picture.push(
+//!     Track::new(TrackId(9), Vec3::new(900.0, 0.0, 100.0), Vec3::new(-10.0, 0.0, 0.0))
+//!         .non_cooperative(),
+//! );
+//! assert_eq!((a, b), (0, 1));
+//! assert!(picture.is_cooperative(a) && !picture.is_cooperative(b));
+//! assert_eq!(picture.id(b), TrackId(9));
+//! ```
+
+mod command;
+mod event;
+mod flight;
+mod traffic;
+
+pub use command::{Command, Mode, Sense, VerticalCommand};
+pub use event::{Event, EventKind};
+pub use flight::{Commanded, Flight, velocity_of};
+pub use traffic::Traffic;
+
+use crate::math::{Real, Vec3};
+
+/// A track's identity, stable from one picture to the next (the simulator: the UAV's slot in
+/// its fleet; a live service: the vehicle's system id). Indices into a picture are per picture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct TrackId(pub u32);
+
+/// A straight route leg; its altitude along the track is the level a return goes back to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Route {
+    /// Start of the leg (m).
+    pub start: Vec3,
+    /// End of the leg (m).
+    pub goal: Vec3,
+}
+
+/// What a cooperative track is doing, as far as its host knows: its route, its mode and the
+/// command in force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Intent {
+    /// The route flown (and returned to).
+    pub route: Route,
+    /// Cruise, avoid or return.
+    pub mode: Mode,
+    /// The resolution command in force (avoiding), or last in force (returning).
+    pub command: Option<VerticalCommand>,
+}
+
+impl Intent {
+    /// Flying its route.
+    pub fn cruise(route: Route) -> Self {
+        Self {
+            route,
+            mode: Mode::Cruise,
+            command: None,
+        }
+    }
+
+    /// Flying the resolution command `command`.
+    pub fn avoiding(route: Route, command: VerticalCommand) -> Self {
+        Self {
+            route,
+            mode: Mode::Avoid,
+            command: Some(command),
+        }
+    }
+
+    /// On its way back to the route after `command`.
+    pub fn returning(route: Route, command: VerticalCommand) -> Self {
+        Self {
+            route,
+            mode: Mode::Return,
+            command: Some(command),
+        }
+    }
+}
+
+/// One track as a host reports it, before it joins a [`Picture`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Track {
+    id: TrackId,
+    vel: Vec3,
+    flight: Flight,
+    cooperative: bool,
+}
+
+/// How far ahead the route of a track without a known intent reaches (s at its speed).
+const STRAIGHT_AHEAD_S: Real = 3600.0;
+
+impl Track {
+    /// A cooperative track at `pos` flying `vel` (m, m/s, local frame), its intent unknown:
+    /// it is predicted straight ahead at its present level.
+    pub fn new(id: TrackId, pos: Vec3, vel: Vec3) -> Self {
+        let ahead = pos + Vec3::new(vel.x, vel.y, 0.0) * STRAIGHT_AHEAD_S;
+        Self {
+            id,
+            vel,
+            flight: Flight::observed(pos, vel, pos, ahead),
+            cooperative: true,
+        }
+    }
+
+    /// A track whose full flight state the host knows (the simulator's perfect sensor): the
+    /// velocity is the flight's own.
+    pub fn of_flight(id: TrackId, flight: Flight) -> Self {
+        Self {
+            id,
+            vel: flight.velocity(),
+            flight,
+            cooperative: true,
+        }
+    }
+
+    /// The same track with a known intent.
+    pub fn with_intent(mut self, intent: Intent) -> Self {
+        self.flight.start = intent.route.start;
+        self.flight.goal = intent.route.goal;
+        self.flight.mode = intent.mode;
+        self.flight.command = intent.command;
+        self
+    }
+
+    /// The same track as traffic that takes no commands and cannot be a key node.
+    pub fn non_cooperative(mut self) -> Self {
+        self.cooperative = false;
+        self
+    }
+
+    /// The track's identity.
+    pub fn id(&self) -> TrackId {
+        self.id
+    }
+
+    /// The flight model the picture predicts the track with.
+    pub fn flight(&self) -> &Flight {
+        &self.flight
+    }
+}
+
+/// The airspace at one time, as the algorithms see it: one entry per track, by index.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Picture {
+    t: Real,
+    /// Positions, velocities and commanded levels, in arrays for detection.
+    pub(crate) traffic: Traffic,
+    /// Each track's flight model: its intent and how it is predicted to fly the step.
+    pub(crate) flights: Vec<Flight>,
+    pub(crate) ids: Vec<TrackId>,
+    pub(crate) cooperative: Vec<bool>,
+}
+
+impl Picture {
+    /// An empty picture at time `t_s`.
+    pub fn new(t_s: Real) -> Self {
+        Self {
+            t: t_s,
+            ..Self::default()
+        }
+    }
+
+    /// Empties the picture for time `t_s`, keeping its buffers.
+    pub fn clear(&mut self, t_s: Real) {
+        self.t = t_s;
+        self.traffic.pos.clear();
+        self.traffic.vel.clear();
+        self.traffic.active.clear();
+        self.traffic.level_s.clear();
+        self.flights.clear();
+        self.ids.clear();
+        self.cooperative.clear();
+    }
+
+    /// Adds `track`; returns its index in this picture.
+    pub fn push(&mut self, track: Track) -> usize {
+        let f = &track.flight;
+        self.traffic.pos.push(f.pos);
+        self.traffic.vel.push(track.vel);
+        self.traffic.active.push(f.is_active());
+        self.traffic.level_s.push(f.time_to_level_at(track.vel.z));
+        self.flights.push(track.flight);
+        self.ids.push(track.id);
+        self.cooperative.push(track.cooperative);
+        self.flights.len() - 1
+    }
+
+    /// The time of the picture (s).
+    pub fn t(&self) -> Real {
+        self.t
+    }
+
+    /// Number of tracks.
+    pub fn len(&self) -> usize {
+        self.flights.len()
+    }
+
+    /// Whether there is no track.
+    pub fn is_empty(&self) -> bool {
+        self.flights.is_empty()
+    }
+
+    /// Positions, velocities and commanded levels of every track.
+    pub fn traffic(&self) -> &Traffic {
+        &self.traffic
+    }
+
+    /// Every track's flight model (intent and prediction), by index.
+    pub fn flights(&self) -> &[Flight] {
+        &self.flights
+    }
+
+    /// The identity of track `k`.
+    pub fn id(&self, k: usize) -> TrackId {
+        self.ids[k]
+    }
+
+    /// Every track's identity, by index.
+    pub fn ids(&self) -> &[TrackId] {
+        &self.ids
+    }
+
+    /// Whether track `k` takes commands (and may be a key node).
+    pub fn is_cooperative(&self, k: usize) -> bool {
+        self.cooperative[k]
+    }
+}

@@ -1,0 +1,233 @@
+//! The simulator as a host of the step: truth (a [`Fleet`]), a [`Sensor`] that fills the
+//! picture from it, the host-independent decision of [`crate::step`], a [`Plant`] that applies
+//! the commands and moves the fleet, and the separation monitor on the truth. The single home
+//! of the schedule that `sim::run` flies, `cacn bench` times and `cacn detect` tabulates.
+
+use super::fleet::{Fleet, Uav};
+use super::plant::{Plant, StillAir};
+use super::sensor::{PerfectSensor, Sensor};
+use crate::math::{Real, Vec3};
+use crate::metrics::{SeparationMonitor, SeparationReport};
+use crate::network::{BroadPhase, ThreatNetwork};
+use crate::params::Params;
+use crate::picture::{Command, Picture, TrackId};
+use crate::resolve::Resolver;
+use crate::scenario::Scenario;
+use crate::step::Decision;
+
+/// The state of a flight and its step, split into phases so that a caller can log or time
+/// between them (docs/spec.md §7).
+///
+/// A step is, in this order: [`plan`](Self::plan), [`detect`](Self::detect),
+/// [`resolve`](Self::resolve), [`returns`](Self::returns), [`advance`](Self::advance).
+/// [`crate::sim::run`] logs between the phases and [`crate::bench::run_scenario`] times them;
+/// both fly exactly this algorithm because neither re-implements it.
+///
+/// # Examples
+/// ```
+/// use cacn::{Scenario, UavSpec, math::Vec3};
+/// use cacn::network::BroadPhase;
+/// use cacn::resolve::resolver_by_name;
+/// use cacn::sim::Simulation;
+/// let scenario = Scenario {
+///     uavs: vec![
+///         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None },
+///         UavSpec { id: "B".into(), start: Vec3::new(2000.0, 0.0, 100.0), goal: Vec3::new(0.0, 0.0, 100.0), speed_mps: None },
+///     ],
+///     ..Scenario::default()
+/// };
+/// let mut resolver = resolver_by_name("contraction", 1).unwrap();
+/// let mut sim = Simulation::new(&scenario, BroadPhase::Grid);
+/// while sim.uavs().iter().any(|u| u.is_active()) {
+///     sim.plan();
+///     let mut step = sim.detect();
+///     sim.resolve(&mut step, resolver.as_mut());
+///     sim.returns(&mut step);
+///     sim.advance();
+/// }
+/// let (_, report) = sim.finish();
+/// assert!(report.los.is_empty());
+/// ```
+pub struct Simulation<'a> {
+    params: &'a Params,
+    fleet: Fleet,
+    picture: Picture,
+    sensor: Box<dyn Sensor + 'a>,
+    plant: Box<dyn Plant + 'a>,
+    t: Real,
+    steps: usize,
+    phase: BroadPhase,
+    monitor: SeparationMonitor,
+    /// The handles of the picture's tracks of this step (track k is `ids[k]`).
+    ids: Vec<TrackId>,
+}
+
+impl std::fmt::Debug for Simulation<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("t", &self.t)
+            .field("steps", &self.steps)
+            .field("uavs", &self.fleet.len())
+            .finish_non_exhaustive()
+    }
+}
+
+/// What one step found and decided, from [`Simulation::detect`] to [`Simulation::returns`].
+///
+/// The network is kept in step with the picture by every command and return, so after the
+/// last phase it describes the velocities about to be flown. Indices are the picture's tracks:
+/// the fleet's slots while no UAV has been removed.
+#[derive(Debug)]
+pub struct Step {
+    /// The threat network and its traffic alerts.
+    pub network: ThreatNetwork,
+    /// What the decision said and logged.
+    pub decision: Decision,
+}
+
+impl<'a> Simulation<'a> {
+    /// Every UAV of `scenario` at its start, at t = 0; candidate pairs of detection and of
+    /// the separation monitor found by `phase` ([`BroadPhase::AllPairs`] is the reference);
+    /// a perfect sensor and still air.
+    pub fn new(scenario: &'a Scenario, phase: BroadPhase) -> Self {
+        Self::with_models(scenario, phase, Box::new(PerfectSensor), Box::new(StillAir))
+    }
+
+    /// [`Self::new`] with its own sensor and plant models.
+    pub fn with_models(
+        scenario: &'a Scenario,
+        phase: BroadPhase,
+        sensor: Box<dyn Sensor + 'a>,
+        plant: Box<dyn Plant + 'a>,
+    ) -> Self {
+        let params = &scenario.params;
+        let mut fleet = Fleet::new();
+        for (i, u) in scenario.uavs.iter().enumerate() {
+            // Validated scenarios have unique ids; a repeated one flies under its index.
+            let uav = Uav::new(u.start, u.goal, scenario.speed_of(i), params);
+            if let Err(e) = fleet.insert(u.id.clone(), uav.clone()) {
+                let _ = fleet.insert(format!("{}#{i}", e.0), uav);
+            }
+        }
+        Self {
+            params,
+            fleet,
+            picture: Picture::new(0.0),
+            sensor,
+            plant,
+            t: 0.0,
+            steps: 0,
+            phase,
+            monitor: SeparationMonitor::new(params.separation_m),
+            ids: Vec::new(),
+        }
+    }
+
+    /// Every UAV, in scenario order.
+    pub fn uavs(&self) -> &[Uav] {
+        self.fleet.uavs()
+    }
+
+    /// The truth: every UAV by id.
+    pub fn fleet(&self) -> &Fleet {
+        &self.fleet
+    }
+
+    /// The truth, to insert or remove UAVs between steps.
+    pub fn fleet_mut(&mut self) -> &mut Fleet {
+        &mut self.fleet
+    }
+
+    /// The picture of the current step: as sensed after [`Self::detect`], predicted after
+    /// [`Self::resolve`] and [`Self::returns`].
+    pub fn picture(&self) -> &Picture {
+        &self.picture
+    }
+
+    /// The time of the current step (s): `steps() · Δt`.
+    pub fn t(&self) -> Real {
+        self.t
+    }
+
+    /// Steps completed (advanced).
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Guidance: every UAV plans its step (route, command or return).
+    pub fn plan(&mut self) {
+        self.plant.plan(&mut self.fleet, self.params);
+    }
+
+    /// Sensing and detection: the picture of the planned steps, and the threat network with
+    /// its alerts.
+    pub fn detect(&mut self) -> Step {
+        self.sensor
+            .observe(&self.fleet, self.t, self.params, &mut self.picture);
+        self.ids.clear();
+        self.ids.extend_from_slice(self.picture.ids());
+        let network = crate::step::detect(&self.picture, self.params, self.phase);
+        Step {
+            network,
+            decision: Decision::default(),
+        }
+    }
+
+    /// Resolution: returning UAVs that run into an alert hold their level, then `resolver`
+    /// commands key UAVs; the plant applies the commands.
+    pub fn resolve(&mut self, step: &mut Step, resolver: &mut dyn Resolver) {
+        step.decision =
+            crate::step::resolve(&mut self.picture, &mut step.network, self.params, resolver);
+        self.apply(&step.decision.commands);
+    }
+
+    /// Returns (docs/spec.md §6): avoiding UAVs clear of their threats, and not commanded this
+    /// step, start back to their routes, listed in `step.decision.returned`; the plant applies
+    /// them.
+    pub fn returns(&mut self, step: &mut Step) {
+        let from = step.decision.commands.len();
+        crate::step::returns(
+            &mut self.picture,
+            &mut step.network,
+            self.params,
+            &mut step.decision,
+        );
+        let returns = step.decision.commands[from..].to_vec();
+        self.apply(&returns);
+    }
+
+    /// Hands commands by track index to the plant, by handle.
+    fn apply(&mut self, commands: &[(usize, Command)]) {
+        let by_id: Vec<(TrackId, Command)> =
+            commands.iter().map(|&(k, c)| (self.ids[k], c)).collect();
+        self.plant
+            .apply(&mut self.fleet, &by_id, self.t, self.params);
+    }
+
+    /// Motion: every UAV flies its planned step for Δt, the separation monitor records the
+    /// step on the truth, and time moves on. Returns the UAVs that arrived during the step.
+    pub fn advance(&mut self) -> Vec<usize> {
+        let dt = self.params.step_s;
+        let uavs = self.fleet.uavs();
+        let from: Vec<Vec3> = uavs.iter().map(|u| u.pos).collect();
+        let was_active: Vec<bool> = (0..uavs.len())
+            .map(|k| self.fleet.is_present(k) && uavs[k].is_active())
+            .collect();
+        self.plant.advance(&mut self.fleet, self.t, self.params);
+        let uavs = self.fleet.uavs();
+        let to: Vec<Vec3> = uavs.iter().map(|u| u.pos).collect();
+        self.monitor
+            .step_with(self.t, dt, &from, &to, &was_active, self.phase);
+        let arrived = (0..uavs.len())
+            .filter(|&i| was_active[i] && !uavs[i].is_active())
+            .collect();
+        self.steps += 1;
+        self.t = self.steps as Real * dt;
+        arrived
+    }
+
+    /// Ends the flight: the UAVs in their final state and the separation report.
+    pub fn finish(self) -> (Vec<Uav>, SeparationReport) {
+        (self.fleet.uavs().to_vec(), self.monitor.finish())
+    }
+}
