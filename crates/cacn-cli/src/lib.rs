@@ -36,6 +36,8 @@ pub enum Command {
     Batch(cmd::batch::Args),
     /// Per-pair detection quantities per time of a DAIDALUS .daa trace or a scenario, as CSV.
     Detect(cmd::detect::Args),
+    /// Replay a DAIDALUS .daa trace through a resolver and print each advisory, as CSV.
+    Advise(cmd::advise::Args),
     /// A scenario of a standard encounter family (head-on, crossing, circle, grid…).
     Generate(cmd::generate::Args),
     /// Import a scenario of another tool (BlueSky .scn) as a cacn scenario file.
@@ -118,6 +120,7 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Validate(a) => cmd::validate::run(a),
         Command::Batch(a) => cmd::batch::run(a),
         Command::Detect(a) => cmd::detect::run(a),
+        Command::Advise(a) => cmd::advise::run(a),
         Command::Generate(a) => cmd::generate::run(a),
         Command::Import(a) => cmd::import::run(a),
         Command::Schema(a) => cmd::schema::run(a),

@@ -4,7 +4,8 @@
 use cacn::Params;
 use cacn::detect::{AlertThresholds, PairGeometry, horizontal_cpa, traffic_alert};
 use cacn::math::{Vec2, Vec3};
-use cacn::network::{Traffic, pair_status};
+use cacn::network::pair_status;
+use cacn::picture::Traffic;
 use divan::black_box;
 
 fn main() {

@@ -2,9 +2,10 @@
 //! 10,000 UAVs: the cost of predicting the network for both senses.
 
 use cacn::bench::{BenchOptions, airspace};
-use cacn::motion::Uav;
-use cacn::network::{ThreatNetwork, Traffic};
-use cacn::sense::select_sense;
+use cacn::network::ThreatNetwork;
+use cacn::picture::Flight;
+use cacn::picture::Traffic;
+use cacn::resolve::cn::sense::select_sense;
 use divan::black_box;
 
 fn main() {
@@ -19,12 +20,12 @@ fn select_sense_in_airspace(bencher: divan::Bencher, n: usize) {
         ..BenchOptions::default()
     });
     let p = &s.params;
-    let uavs: Vec<Uav> = s
+    let uavs: Vec<Flight> = s
         .uavs
         .iter()
-        .map(|u| Uav::new(u.start, u.goal, 10.0, p))
+        .map(|u| Flight::new(u.start, u.goal, 10.0, p))
         .collect();
-    let traffic = Traffic::from_uavs(&uavs);
+    let traffic = Traffic::from_flights(&uavs);
     let network = ThreatNetwork::build(&traffic, p);
     let space = network
         .collision_spaces()

@@ -3,8 +3,9 @@
 //! network build alone, through the grid and over all pairs.
 
 use cacn::bench::{BenchOptions, airspace, run_scenario};
-use cacn::motion::Uav;
-use cacn::network::{BroadPhase, ThreatNetwork, Traffic};
+use cacn::network::{BroadPhase, ThreatNetwork};
+use cacn::picture::Flight;
+use cacn::picture::Traffic;
 use divan::black_box;
 
 fn main() {
@@ -30,12 +31,12 @@ fn traffic(n: usize) -> (Traffic, cacn::Params) {
         uavs: n,
         ..BenchOptions::default()
     });
-    let uavs: Vec<Uav> = s
+    let uavs: Vec<Flight> = s
         .uavs
         .iter()
-        .map(|u| Uav::new(u.start, u.goal, 10.0, &s.params))
+        .map(|u| Flight::new(u.start, u.goal, 10.0, &s.params))
         .collect();
-    (Traffic::from_uavs(&uavs), s.params)
+    (Traffic::from_flights(&uavs), s.params)
 }
 
 #[divan::bench(args = [100, 1_000, 10_000], sample_count = 20)]

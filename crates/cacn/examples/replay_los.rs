@@ -3,8 +3,9 @@
 //! `cargo run --release -p cacn --example replay_los -- SIZE SEED [METHOD] [--paper]`
 //! with SIZE and SEED as in a batch's results.csv (seed column), circle family defaults.
 use cacn::generate::{RandomCircle, random_circle};
+use cacn::picture::EventKind;
 use cacn::resolve::resolver_by_name;
-use cacn::sim::{EventKind, run};
+use cacn::sim::run;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

@@ -77,7 +77,8 @@ impl DetectRow {
     ///
     /// # Examples
     /// ```
-    /// use cacn::detect::{AlertThresholds, DetectRow};
+    /// use cacn::detect::AlertThresholds;
+    /// use cacn::detect_table::DetectRow;
     /// use cacn::math::Vec3;
     /// let th = AlertThresholds { t_ta_s: 50.0, dmod_m: 35.0, zthr_m: 35.0 };
     /// // Head-on, 30 m lateral offset, 1000 m apart along track, 20 m/s closure.

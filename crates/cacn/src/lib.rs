@@ -7,6 +7,7 @@
 //! ([`metrics`]). `docs/spec.md` settles what the paper leaves ambiguous; the paper's
 //! equation numbers mark where each formula is implemented.
 
+pub mod advise;
 pub mod atomic;
 pub mod bench;
 pub mod case_study;

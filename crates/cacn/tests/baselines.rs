@@ -7,12 +7,13 @@ use cacn::generate::{
     RandomCircle, circle, climb_through, crossing, head_on, overtake, random_circle,
 };
 use cacn::math::Vec3;
-use cacn::motion::Mode;
+use cacn::picture::EventKind;
+use cacn::picture::Mode;
+use cacn::picture::Sense;
 use cacn::resolve::{
     METHODS, VerticalHalfLine, choose_vertical_speed, resolver_by_name, vertical_velocity_obstacle,
 };
-use cacn::sense::Sense;
-use cacn::sim::{EventKind, RunResult, run};
+use cacn::sim::{RunResult, run};
 
 const BASELINES: [&str; 4] = ["mvp", "mvp3d", "tcas", "orca"];
 /// The vertical-only baselines: they fly the paper's one manoeuvre.

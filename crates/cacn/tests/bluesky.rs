@@ -3,10 +3,10 @@
 //! comes at the step the geometry gives.
 
 use cacn::geo::Ellipsoid;
+use cacn::picture::EventKind;
 use cacn::resolve::resolver_by_name;
 use cacn::scenario::bluesky::{FOOT_M, KNOT_MPS, NAUTICAL_MILE_M, import_str};
 use cacn::scenario::{Format, parse_str, to_toml_string};
-use cacn::sim::EventKind;
 
 /// Two aircraft on the equator, 0.09° of longitude apart, flying at each other at 5000 ft:
 /// A at 100 kt east, B at 80 kt west. Protected zone 0.5 NM by 500 ft, look-ahead 60 s.

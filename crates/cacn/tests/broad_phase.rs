@@ -7,8 +7,9 @@ use cacn::Params;
 use cacn::detect::{AlertThresholds, traffic_alerts};
 use cacn::math::{Real, Vec3};
 use cacn::metrics::SeparationMonitor;
-use cacn::network::{BroadPhase, ThreatNetwork, Traffic, pair_status, traffic_alerts_grid};
+use cacn::network::{BroadPhase, ThreatNetwork, pair_status, traffic_alerts_grid};
 use cacn::params::EdgeRule;
+use cacn::picture::Traffic;
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -495,11 +496,12 @@ proptest! {
 #[test]
 fn resolver_scans_through_the_grid_equal_full_scans() {
     use cacn::bench::{BenchOptions, airspace};
-    use cacn::motion::Mode;
-    use cacn::resolve::maneuver::{Surroundings, level_constraints, may_return};
+    use cacn::picture::Mode;
+    use cacn::resolve::cn::maneuver::{Surroundings, level_constraints};
+    use cacn::resolve::cn::sense::{SpaceView, select_sense, select_sense_in};
     use cacn::resolve::{residual_threat, resolver_by_name};
-    use cacn::sense::{SpaceView, select_sense, select_sense_in};
     use cacn::sim::Simulation;
+    use cacn::step::may_return;
 
     let scenario = airspace(&BenchOptions {
         uavs: 600,
@@ -514,33 +516,29 @@ fn resolver_scans_through_the_grid_equal_full_scans() {
     for _ in 0..12 {
         sim.plan();
         let mut step = sim.detect();
+        let traffic = sim.picture().traffic().clone();
+        let flights = sim.picture().flights().to_vec();
         // Sense selection starting from the space's graph decides as from scratch.
         for space in step.network.collision_spaces() {
             let graph = step.network.graph.induced(&space);
             for &k in space.iter().take(8) {
-                let around = Surroundings::of(&step.traffic, &step.network, sim.uavs(), k, p);
+                let around = Surroundings::of(&traffic, &step.network, &flights, k, p);
                 let view = SpaceView {
                     members: &space,
                     graph: Some(&graph),
                 };
                 assert_eq!(
-                    select_sense_in(
-                        &around,
-                        &step.traffic,
-                        &step.network,
-                        sim.uavs(),
-                        &view,
-                        0.0,
-                        p
-                    ),
-                    select_sense(&step.traffic, &step.network, sim.uavs(), k, &space, 0.0, p),
+                    select_sense_in(&around, &traffic, &step.network, &flights, &view, 0.0, p),
+                    select_sense(&traffic, &step.network, &flights, k, &space, 0.0, p),
                     "sense of {k}"
                 );
                 senses += 1;
             }
         }
         sim.resolve(&mut step, resolver.as_mut());
-        let reference = ThreatNetwork::build_with(&step.traffic, p, BroadPhase::AllPairs);
+        let traffic = sim.picture().traffic().clone();
+        let flights = sim.picture().flights().to_vec();
+        let reference = ThreatNetwork::build_with(&traffic, p, BroadPhase::AllPairs);
         // Commands update the network node by node; it holds the rebuilt one's edges and
         // alerts (in another adjacency order).
         let edge_set = |net: &ThreatNetwork| {
@@ -561,26 +559,26 @@ fn resolver_scans_through_the_grid_equal_full_scans() {
             step.network.alerts, reference.alerts,
             "alerts after commands"
         );
-        let uavs = sim.uavs();
+        let uavs = &flights;
         for k in 0..uavs.len() {
-            if !step.traffic.active[k] {
+            if !traffic.active[k] {
                 continue;
             }
             assert_eq!(
-                level_constraints(&step.traffic, &step.network, uavs, k, p),
-                level_constraints(&step.traffic, &reference, uavs, k, p),
+                level_constraints(&traffic, &step.network, uavs, k, p),
+                level_constraints(&traffic, &reference, uavs, k, p),
                 "level constraints of {k}"
             );
             assert_eq!(
-                residual_threat(&step.traffic, &step.network, k, p.rtf_radius()).to_bits(),
-                residual_threat(&step.traffic, &reference, k, p.rtf_radius()).to_bits(),
+                residual_threat(&traffic, &step.network, k, p.rtf_radius()).to_bits(),
+                residual_threat(&traffic, &reference, k, p.rtf_radius()).to_bits(),
                 "residual threat around {k}"
             );
             if uavs[k].mode == Mode::Avoid {
                 checked += 1;
                 assert_eq!(
-                    may_return(&step.traffic, &step.network, uavs, k, p),
-                    may_return(&step.traffic, &reference, uavs, k, p),
+                    may_return(&traffic, &step.network, uavs, k, p),
+                    may_return(&traffic, &reference, uavs, k, p),
                     "return test of {k}"
                 );
             }

@@ -1,8 +1,9 @@
 //! The paper's case study (section 4.1) end to end.
 
 use cacn::case_study::case_study;
+use cacn::picture::EventKind;
 use cacn::resolve::resolver_by_name;
-use cacn::sim::{EventKind, RunResult, run};
+use cacn::sim::{RunResult, run};
 
 fn fly(method: &str) -> RunResult {
     let scenario = case_study();

@@ -5,8 +5,9 @@ use cacn::Scenario;
 use cacn::generate::{RandomCircle, head_on, random_circle};
 use cacn::metrics::SeparationMonitor;
 use cacn::params::{CnOptions, CollisionSpaceRule};
+use cacn::picture::EventKind;
 use cacn::resolve::resolver_by_name;
-use cacn::sim::{EventKind, RunResult, run};
+use cacn::sim::{RunResult, run};
 use proptest::prelude::*;
 
 fn fly(s: &Scenario, method: &str) -> RunResult {

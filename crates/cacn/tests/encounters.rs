@@ -166,8 +166,8 @@ fn pitch_bound_rate_limit_and_floor_hold_for_the_cn_methods() {
             // Rows are ordered by time then UAV: compare each UAV's pitch step to step.
             for w in r.rows.chunks(n).collect::<Vec<_>>().windows(2) {
                 for (a, b) in w[0].iter().zip(w[1]) {
-                    if a.mode != cacn::motion::Mode::Arrived
-                        && b.mode != cacn::motion::Mode::Arrived
+                    if a.mode != cacn::picture::Mode::Arrived
+                        && b.mode != cacn::picture::Mode::Arrived
                     {
                         let dp = (b.pitch - a.pitch).abs();
                         assert!(

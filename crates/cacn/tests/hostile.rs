@@ -406,7 +406,7 @@ fn detect_table_of_a_scenario_is_bounded_up_front() {
             })
             .collect(),
     };
-    let e = cacn::detect::scenario_table_budget(&s).unwrap_err();
+    let e = cacn::detect_table::scenario_table_budget(&s).unwrap_err();
     assert!(e.contains("2000 UAVs over 3600 steps"), "{e}");
-    assert!(cacn::detect::scenario_table_budget(&close_pair()).is_ok());
+    assert!(cacn::detect_table::scenario_table_budget(&close_pair()).is_ok());
 }

@@ -1,5 +1,6 @@
 //! One module per subcommand: its arguments and its `run`.
 
+pub mod advise;
 pub mod args;
 pub mod batch;
 pub mod bench;

@@ -7,7 +7,7 @@ use std::str::FromStr;
 use cacn::Scenario;
 use cacn::output::Provenance;
 use cacn::picture::EventKind;
-use cacn::resolve::{METHODS, resolver_by_name};
+use cacn::resolve::resolver_by_name;
 use cacn::sim::RunResult;
 
 use crate::error::{CliError, io_error};
@@ -19,9 +19,13 @@ pub struct MethodArg(pub String);
 impl FromStr for MethodArg {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        resolver_by_name(s, 0)
-            .map(|_| MethodArg(s.to_string()))
-            .map_err(|e| e.to_string())
+        match cacn::resolve::registry::method(s) {
+            Some(_) => Ok(MethodArg(s.to_string())),
+            None => Err(cacn::resolve::UnknownMethod {
+                name: s.to_string(),
+            }
+            .to_string()),
+        }
     }
 }
 
@@ -49,21 +53,9 @@ pub struct Args {
 /// The `--method` values with their one-line meanings, for `--help` and completions.
 pub fn method_values() -> impl clap::builder::TypedValueParser<Value = MethodArg> {
     use clap::builder::{PossibleValue, TypedValueParser};
-    let values = METHODS.iter().map(|&m| {
-        PossibleValue::new(m).help(match m {
-            "contraction" => "CN method, key node by node contraction (the paper's)",
-            "degree" => "CN method, key node by weighted degree",
-            "random" => "CN method, key node drawn at random (seeded)",
-            "contraction-weighted" => "CN method, contraction on the weighted network",
-            "random-sense" => "CN method, contraction key node with a coin-flip sense",
-            "none" => "no resolution: the conflicts the scenario holds",
-            "mvp" => "Modified Voltage Potential, horizontal",
-            "mvp3d" => "Modified Voltage Potential in 3D",
-            "tcas" => "TCAS-like coordinated climb/descend",
-            "orca" => "Optimal Reciprocal Collision Avoidance",
-            _ => "",
-        })
-    });
+    let values = cacn::resolve::registry::REGISTRY
+        .iter()
+        .map(|m| PossibleValue::new(m.name).help(m.about));
     clap::builder::PossibleValuesParser::new(values).map(MethodArg)
 }
 
@@ -191,7 +183,7 @@ pub fn execute(
         scenario.params.seed = seed;
     }
     let mut resolver = resolver_by_name(method, scenario.params.seed)
-        .map_err(|e| CliError::input(format!("--method: {e} (known: {})", METHODS.join(", "))))?;
+        .map_err(|e| CliError::input(format!("--method: {e}")))?;
     let origin = geojson_origin(&scenario, output)?;
     let dir = out.unwrap_or_else(|| default_out_dir(scenario.display_name(), method));
     let folder = cacn::atomic::RunFolder::prepare(&dir, output.force).map_err(folder_error)?;

@@ -32,27 +32,27 @@ impl std::fmt::Debug for MethodEntry {
 pub const REGISTRY: &[MethodEntry] = &[
     MethodEntry {
         name: "contraction",
-        about: "CN, key node by node contraction (eq. 13-14)",
+        about: "CN method, key node by node contraction (the paper's)",
         build: |s| Box::new(CnResolver::new(KeyNodeMethod::Contraction, s)),
     },
     MethodEntry {
         name: "degree",
-        about: "CN, key node by largest strength (eq. 12)",
+        about: "CN method, key node by weighted degree",
         build: |s| Box::new(CnResolver::new(KeyNodeMethod::Degree, s)),
     },
     MethodEntry {
         name: "random",
-        about: "CN, key node drawn at random (the paper's baseline)",
+        about: "CN method, key node drawn at random (seeded)",
         build: |s| Box::new(CnResolver::new(KeyNodeMethod::Random, s)),
     },
     MethodEntry {
         name: "contraction-weighted",
-        about: "CN, node contraction on weighted distances",
+        about: "CN method, contraction on the weighted network",
         build: |s| Box::new(CnResolver::new(KeyNodeMethod::ContractionWeighted, s)),
     },
     MethodEntry {
         name: "random-sense",
-        about: "CN with contraction, sense by coin flip instead of eq. 15-18",
+        about: "CN method, contraction key node with a coin-flip sense",
         build: |s| {
             Box::new(CnResolver::with_sense(
                 KeyNodeMethod::Contraction,
@@ -63,7 +63,7 @@ pub const REGISTRY: &[MethodEntry] = &[
     },
     MethodEntry {
         name: "none",
-        about: "no resolution (detection only)",
+        about: "no resolution: the conflicts the scenario holds",
         build: |_| Box::new(NoResolution),
     },
     MethodEntry {
@@ -73,17 +73,17 @@ pub const REGISTRY: &[MethodEntry] = &[
     },
     MethodEntry {
         name: "mvp3d",
-        about: "Modified Voltage Potential, track and vertical speed",
+        about: "Modified Voltage Potential in 3D (track and vertical speed)",
         build: |_| Box::new(Mvp3dResolver::new()),
     },
     MethodEntry {
         name: "tcas",
-        about: "TCAS II-like pairwise resolution advisories",
+        about: "TCAS-like coordinated climb/descend",
         build: |_| Box::new(TcasResolver),
     },
     MethodEntry {
         name: "orca",
-        about: "optimal reciprocal collision avoidance, vertical speed",
+        about: "Optimal Reciprocal Collision Avoidance, vertical speed",
         build: |_| Box::new(OrcaResolver),
     },
 ];

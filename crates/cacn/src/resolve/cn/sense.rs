@@ -403,7 +403,7 @@ mod tests {
                 params,
             ));
         }
-        let traffic = Traffic::from_uavs(&flights);
+        let traffic = Traffic::from_flights(&flights);
         let network = ThreatNetwork::build(&traffic, params);
         (flights, traffic, network)
     }
@@ -464,7 +464,7 @@ mod tests {
             issued_at: 0.0,
         });
         flights[1].plan_step(&p);
-        let traffic = Traffic::from_uavs(&flights);
+        let traffic = Traffic::from_flights(&flights);
         let network = ThreatNetwork::build(&traffic, &p);
         assert!(
             network.alerts.contains(&(0, 1)),
