@@ -37,7 +37,7 @@ pub fn may_return(
             return false;
         }
     }
-    let mut trial = uav.clone();
+    let mut trial = *uav;
     trial.mode = Mode::Return;
     trial.plan_step(params);
     let vel_k = trial.velocity();
