@@ -1,0 +1,239 @@
+"""cacn inside BlueSky: the ``CACN`` conflict-resolution plugin, and a headless harness.
+
+- :func:`install` (``python -m cacn.bluesky install --workdir DIR``) writes the plugin into
+  ``DIR/plugins``; in BlueSky (started with that working directory) ``PLUGINS LOAD CACN`` then
+  ``RESO CACN`` resolves conflicts with cacn's contraction method
+  (:mod:`cacn.bluesky.resolution`).
+- :func:`fly` (``python -m cacn.bluesky fly FILE.scn --reso CACN``) runs a BlueSky scenario
+  headless with a resolution method and reports separation as BlueSky measures it;
+  :func:`compare` (``python -m cacn.bluesky compare FILE.scn ... --reso MVP CACN``) tabulates
+  several methods on the same files.
+
+The harness runs each flight in a fresh Python process (BlueSky keeps its state in module
+globals), with a settings file whose only changes to BlueSky's defaults are
+``prefer_compiled = False`` (BlueSky 1.1.1's compiled geometry mirrors the bearings of pairs
+i > j, the pure-Python one is right) and no plugins enabled at start. It sets the detection up
+before the file's commands: ``CDMETHOD STATEBASED``, the plugin, ``RESO``; the file's
+``ZONER``, ``ZONEDH`` and ``DTLOOK`` then apply (issued before ``CDMETHOD`` they would be
+lost), and its own ``ASAS``/``CDMETHOD``/``RESO`` lines are left out so that the method
+compared is the one asked for.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Dict, Iterable, List, Optional, Sequence, Union
+
+PLUGIN_FILE = "cacn_plugin.py"
+#: Earth radius of BlueSky's flat-earth distances (m).
+EARTH_RADIUS_M = 6371000.0
+_TEMPLATE = Path(__file__).with_name("plugin_template.py")
+
+
+def install(workdir: Union[str, "os.PathLike[str]"], force: bool = False) -> Path:
+    """Writes the plugin into ``workdir``'s ``plugins`` folder (created); returns its path.
+    An existing file of another content is kept unless ``force``."""
+    plugins = Path(workdir) / "plugins"
+    plugins.mkdir(parents=True, exist_ok=True)
+    path = plugins / PLUGIN_FILE
+    text = _TEMPLATE.read_text()
+    if path.exists() and path.read_text() != text and not force:
+        raise FileExistsError(f"{path} exists with other content; use --force to replace it")
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+    return path
+
+
+def settings_text() -> str:
+    """BlueSky's default settings with ``prefer_compiled = False`` and no plugin at start."""
+    import bluesky
+
+    default = (Path(bluesky.__file__).parent / "resources" / "default.cfg").read_text()
+    lines = []
+    for line in default.splitlines():
+        key = line.split("=", 1)[0].strip()
+        if key == "prefer_compiled":
+            line = "prefer_compiled = False"
+        elif key == "enabled_plugins":
+            line = "enabled_plugins = []"
+        lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def scenario_commands(path: Union[str, "os.PathLike[str]"]) -> List[tuple]:
+    """The timed commands of a ``.scn`` file, ``(t_s, command)``, in file order, without the
+    lines that choose the detection or resolution method (the harness chooses them)."""
+    out = []
+    for raw in Path(path).read_text().splitlines():
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        if ">" in line:
+            stamp, command = line.split(">", 1)
+            parts = [float(p) for p in stamp.strip().split(":")]
+            t = 0.0
+            for p in parts:
+                t = 60.0 * t + p
+        else:
+            t, command = 0.0, line
+        command = command.strip()
+        word = command.replace(",", " ").split()[0].upper() if command else ""
+        if word in ("ASAS", "CDMETHOD", "RESO", "PLUGINS", "PLUGIN"):
+            continue
+        out.append((t, command))
+    return out
+
+
+def fly(
+    scenario: Union[str, "os.PathLike[str]"],
+    reso: str = "CACN",
+    workdir: Optional[Union[str, "os.PathLike[str]"]] = None,
+    duration_s: float = 900.0,
+) -> Dict:
+    """Flies ``scenario`` (a ``.scn`` file) headless in BlueSky with resolution method ``reso``
+    (``CACN``, ``MVP``, ``OFF``…) for ``duration_s`` simulated seconds, in a fresh process;
+    returns what :func:`_fly_here` measures."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        wd = Path(workdir) if workdir else Path(tmp)
+        cmd = [
+            sys.executable,
+            "-m",
+            "cacn.bluesky",
+            "fly",
+            str(Path(scenario).resolve()),
+            "--reso",
+            reso,
+            "--workdir",
+            str(wd),
+            "--duration-s",
+            str(duration_s),
+            "--json",
+        ]
+        done = subprocess.run(cmd, capture_output=True, text=True, cwd=str(wd))
+        if done.returncode != 0:
+            raise RuntimeError(
+                f"BlueSky run of {scenario} with RESO {reso} failed:\n{done.stderr[-4000:]}"
+            )
+        return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def _fly_here(scenario: Path, reso: str, workdir: Path, duration_s: float) -> Dict:
+    """The flight itself, in this process: BlueSky headless (detached sim), stepped at its
+    ``simdt``; every step, every pair's horizontal and vertical distance. A loss of
+    separation is BlueSky's: closer than the protected radius and half-height at once."""
+    import time
+
+    import numpy as np
+
+    workdir.mkdir(parents=True, exist_ok=True)
+    install(workdir, force=True)
+    cfg = workdir / "settings.cfg"
+    cfg.write_text(settings_text())
+    import bluesky as bs
+
+    bs.init(mode="sim", detached=True, workdir=str(workdir), configfile=str(cfg))
+    from bluesky import stack
+
+    setup = ["CDMETHOD STATEBASED"]
+    if reso.upper() == "CACN":
+        setup.append("PLUGINS LOAD CACN")
+    setup.append(f"RESO {reso}")
+    for c in setup:
+        stack.stack(c)
+    commands = scenario_commands(scenario)
+    pending = list(commands)
+    traf, sim = bs.traf, bs.sim
+    pairs_min: Dict[tuple, Dict] = {}
+    los = set()
+    conflicts = set()
+    start_alt: Dict[str, float] = {}
+    max_dev = 0.0
+    clock = time.perf_counter()
+    steps = 0
+    while True:
+        while pending and pending[0][0] <= sim.simt + 1e-9:
+            stack.stack(pending.pop(0)[1])
+        sim.step()
+        steps += 1
+        n = traf.ntraf
+        if n:
+            for i, acid in enumerate(traf.id):
+                start_alt.setdefault(acid, float(traf.alt[i]))
+                max_dev = max(max_dev, abs(float(traf.alt[i]) - start_alt[acid]))
+            conflicts.update(tuple(sorted(p)) for p in traf.cd.confpairs)
+        if n >= 2:
+            lat = np.asarray(traf.lat)
+            lon = np.asarray(traf.lon)
+            # BlueSky's flat-earth distance (its kwikdist), in metres.
+            dlat = np.radians(np.subtract.outer(lat, lat))
+            dlon = np.radians(np.subtract.outer(lon, lon))
+            coslat = np.cos(np.radians(np.add.outer(lat, lat) / 2.0))
+            h = EARTH_RADIUS_M * np.sqrt(dlat**2 + (dlon * coslat) ** 2)
+            v = np.abs(np.subtract.outer(np.asarray(traf.alt), np.asarray(traf.alt)))
+            rpz = np.maximum.outer(np.asarray(traf.cd.rpz), np.asarray(traf.cd.rpz))
+            hpz = np.maximum.outer(np.asarray(traf.cd.hpz), np.asarray(traf.cd.hpz))
+            ratio = np.maximum(h / rpz, v / hpz)
+            for i in range(n):
+                for j in range(i + 1, n):
+                    key = tuple(sorted((traf.id[i], traf.id[j])))
+                    r = float(ratio[i, j])
+                    best = pairs_min.get(key)
+                    if best is None or r < best["ratio"]:
+                        pairs_min[key] = {
+                            "ratio": r,
+                            "h_m": float(h[i, j]),
+                            "v_m": float(v[i, j]),
+                            "t_s": float(sim.simt),
+                        }
+                    if r < 1.0:
+                        los.add(key)
+        if sim.simt >= duration_s - 1e-9:
+            break
+    worst = min(pairs_min.values(), key=lambda p: p["ratio"]) if pairs_min else None
+    return {
+        "scenario": scenario.name,
+        "reso": reso.upper(),
+        "aircraft": len(start_alt),
+        "sim_time_s": float(sim.simt),
+        "steps": steps,
+        "wall_s": round(time.perf_counter() - clock, 3),
+        "conflict_pairs": len(conflicts),
+        "los_pairs": sorted("-".join(p) for p in los),
+        "min_ratio": None if worst is None else worst["ratio"],
+        "closest": worst,
+        "max_altitude_change_m": max_dev,
+    }
+
+
+def compare(
+    scenarios: Sequence[Union[str, "os.PathLike[str]"]],
+    resos: Iterable[str] = ("MVP", "CACN"),
+    duration_s: float = 900.0,
+) -> List[Dict]:
+    """:func:`fly` for every scenario and method: one result per (scenario, method)."""
+    return [fly(s, r, duration_s=duration_s) for s in scenarios for r in resos]
+
+
+def table(results: Sequence[Dict]) -> str:
+    """The results of :func:`compare` as a Markdown table."""
+    head = (
+        "| scenario | RESO | aircraft | conflict pairs | LoS pairs | min max(h/R, v/H) "
+        "| closest h (m) | its v (m) | max altitude change (m) |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n"
+    )
+    rows = []
+    for r in results:
+        c = r["closest"] or {}
+        rows.append(
+            f"| {r['scenario']} | {r['reso']} | {r['aircraft']} | {r['conflict_pairs']} "
+            f"| {len(r['los_pairs'])} | {r['min_ratio']:.3f} | {c.get('h_m', 0):.0f} "
+            f"| {c.get('v_m', 0):.0f} | {r['max_altitude_change_m']:.0f} |"
+        )
+    return head + "\n".join(rows) + "\n"
