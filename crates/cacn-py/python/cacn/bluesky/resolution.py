@@ -18,7 +18,9 @@ method maps BlueSky's traffic into a cacn picture and asks a :class:`cacn.Adviso
   horizontal DMOD its radius (``ZONER``), the alert time the look-ahead (``DTLOOK``), the step
   the detection interval. The pitch bound is set so that every climb or descent the method
   plans is within the slowest-climbing aircraft's ``perf.vsmax`` at the fastest speed, and the
-  pitch-rate limit to BlueSky's vertical acceleration (300 ft/min per second).
+  pitch-rate limit to BlueSky's vertical acceleration (300 ft/min per second), both within the
+  range cacn accepts (at least 0.01 rad: for an aircraft faster than 152 m/s the limit is
+  then a little above BlueSky's acceleration).
 - **Commands.** BlueSky flies the new altitude at the new vertical speed (capped by each
   aircraft's ``perf.vsmax``); heading and speed stay the autopilot's (``hdgactive`` and
   ``tasactive`` are off). A track the method tells to return, and every aircraft BlueSky
@@ -38,6 +40,9 @@ import cacn
 EARTH_RADIUS_M = 6371000.0
 #: BlueSky's vertical acceleration toward a new vertical speed (300 ft/min per second, m/s²).
 VERTICAL_ACCELERATION_MPS2 = 300 * 0.3048 / 60
+#: The range cacn accepts for the pitch bound and the pitch-rate limit (rad, rad/s): at least
+#: its MIN_PITCH_RAD, below π/4 as its default.
+PITCH_RANGE = (0.01, 0.785)
 
 
 def local_frame(lat, lon):
@@ -66,8 +71,8 @@ def picture_params(conf, ownship) -> dict:
         t_ta_s=look,
         step_s=float(getattr(bs.settings, "asas_dt", 1.0)),
         speed_mps=float(np.mean(speed)) if ownship.ntraf else 10.0,
-        pitch_max_rad=min(pitch, 0.785),
-        pitch_rate_max_rad_s=min(VERTICAL_ACCELERATION_MPS2 / v_max, 0.785),
+        pitch_max_rad=float(np.clip(pitch, *PITCH_RANGE)),
+        pitch_rate_max_rad_s=float(np.clip(VERTICAL_ACCELERATION_MPS2 / v_max, *PITCH_RANGE)),
         min_altitude_m=0.0,
         max_altitude_m=max(10_000.0, top + 1000.0),
     )
