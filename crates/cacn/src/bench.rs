@@ -16,7 +16,7 @@ use crate::network::BroadPhase;
 use crate::picture::Mode;
 use crate::resolve::{UnknownMethod, resolver_by_name};
 use crate::scenario::Scenario;
-use crate::sim::Simulation;
+use crate::sim::{Observer, Phase, Simulation, StepView};
 
 /// The paper's traffic density (UAVs per km²): its random scenarios put 24 to 48 UAVs in a
 /// circle of about 1 km radius (section 4.2, spec §9), 7.6 to 15.3 per km²; the densest is the
@@ -225,6 +225,110 @@ impl Clock {
     }
 }
 
+/// The observer that times every phase of every step (wall and thread CPU), sizes the step's
+/// load, and hashes its decisions into the run's digest.
+struct PhaseTimer {
+    times: Vec<StepTimes>,
+    cpu_times: Vec<StepTimes>,
+    load: Vec<StepLoad>,
+    events: std::collections::hash_map::DefaultHasher,
+    st: StepTimes,
+    cpu: StepTimes,
+    ld: StepLoad,
+    clock: Option<Clock>,
+    whole: Option<Clock>,
+    step: usize,
+}
+
+impl PhaseTimer {
+    fn new(steps: usize) -> Self {
+        Self {
+            times: Vec::with_capacity(steps),
+            cpu_times: Vec::with_capacity(steps),
+            load: Vec::with_capacity(steps),
+            events: std::collections::hash_map::DefaultHasher::new(),
+            st: StepTimes::default(),
+            cpu: StepTimes::default(),
+            ld: StepLoad::default(),
+            clock: None,
+            whole: None,
+            step: 0,
+        }
+    }
+}
+
+impl Observer for PhaseTimer {
+    fn on_phase_begin(&mut self, phase: Phase) {
+        if phase == Phase::Plan {
+            self.whole = Some(Clock::start());
+        }
+        self.clock = Some(Clock::start());
+    }
+
+    fn on_phase_end(&mut self, phase: Phase, view: &StepView<'_, '_>) {
+        let (wall, cpu) = self.clock.as_mut().map_or((0.0, 0.0), Clock::lap);
+        let (st, c) = (&mut self.st, &mut self.cpu);
+        match phase {
+            Phase::Plan => (st.plan, c.plan) = (wall, cpu),
+            Phase::Detect => {
+                (st.detect, c.detect) = (wall, cpu);
+                // The collision spaces, the components that hold an alert: the bench's own
+                // phase, to size the percolation the resolver no longer pays for.
+                if let (Some(step), Some(clock)) = (view.step, self.clock.as_mut()) {
+                    let spaces = step.network.collision_spaces();
+                    (st.network, c.network) = clock.lap();
+                    self.ld = StepLoad {
+                        alerts: step.network.alerts().len(),
+                        edges: step.network.graph.edge_count(),
+                        spaces: spaces.len(),
+                        largest_component: spaces.iter().map(Vec::len).max().unwrap_or(0),
+                        ..StepLoad::default()
+                    };
+                }
+            }
+            Phase::Resolve => {
+                (st.resolve, c.resolve) = (wall, cpu);
+                if let Some(step) = view.step {
+                    self.ld.key_nodes = step.decision.key_nodes.len();
+                    self.ld.largest_space = step
+                        .decision
+                        .events
+                        .iter()
+                        .filter_map(|e| match &e.kind {
+                            crate::picture::EventKind::KeyNode {
+                                collision_space, ..
+                            } => Some(collision_space.len()),
+                            _ => None,
+                        })
+                        .max()
+                        .unwrap_or(0);
+                }
+            }
+            Phase::Returns => {
+                (st.returns, c.returns) = (wall, cpu);
+                self.ld.avoiding = view
+                    .sim
+                    .uavs()
+                    .iter()
+                    .filter(|u| u.mode == Mode::Avoid)
+                    .count();
+            }
+            Phase::Advance => {
+                (st.advance, c.advance) = (wall, cpu);
+                (st.total, c.total) = self.whole.as_mut().map_or((0.0, 0.0), Clock::lap);
+                if let Some(step) = view.step {
+                    let d = &step.decision;
+                    (self.step, d.events.len(), &d.key_nodes, &d.returned).hash(&mut self.events);
+                }
+                self.times.push(std::mem::take(&mut self.st));
+                self.cpu_times.push(std::mem::take(&mut self.cpu));
+                self.load.push(std::mem::take(&mut self.ld));
+                self.step += 1;
+            }
+        }
+    }
+}
+
 /// The peak resident set size of this process (MB), from `/proc/self/status` (Linux).
 pub fn peak_rss_mb() -> Option<Real> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -254,65 +358,17 @@ pub fn run_scenario(
     let mut resolver = resolver_by_name(method, scenario.params.seed)?;
     reset_peak_rss();
     let mut sim = Simulation::new(scenario, phase);
-    let mut times = Vec::with_capacity(steps);
-    let mut cpu_times = Vec::with_capacity(steps);
-    let mut load = Vec::with_capacity(steps);
-    let mut events = std::collections::hash_map::DefaultHasher::new();
-    for step in 0..steps {
-        let (mut st, mut cpu) = (StepTimes::default(), StepTimes::default());
-        let mut whole = Clock::start();
-        let mut clock = Clock::start();
-        sim.plan();
-        (st.plan, cpu.plan) = clock.lap();
-
-        let mut state = sim.detect();
-        (st.detect, cpu.detect) = clock.lap();
-
-        let spaces = state.network.collision_spaces();
-        (st.network, cpu.network) = clock.lap();
-        let mut ld = StepLoad {
-            alerts: state.network.alerts.len(),
-            edges: state.network.graph.edge_count(),
-            spaces: spaces.len(),
-            largest_component: spaces.iter().map(Vec::len).max().unwrap_or(0),
-            ..StepLoad::default()
-        };
-
-        sim.resolve(&mut state, resolver.as_mut());
-        (st.resolve, cpu.resolve) = clock.lap();
-        ld.key_nodes = state.decision.key_nodes.len();
-        ld.largest_space = state
-            .decision
-            .events
-            .iter()
-            .filter_map(|e| match &e.kind {
-                crate::picture::EventKind::KeyNode {
-                    collision_space, ..
-                } => Some(collision_space.len()),
-                _ => None,
-            })
-            .max()
-            .unwrap_or(0);
-
-        sim.returns(&mut state);
-        (st.returns, cpu.returns) = clock.lap();
-        ld.avoiding = sim.uavs().iter().filter(|u| u.mode == Mode::Avoid).count();
-
-        sim.advance();
-        (st.advance, cpu.advance) = clock.lap();
-        (st.total, cpu.total) = whole.lap();
-
-        (
-            step,
-            state.decision.events.len(),
-            &state.decision.key_nodes,
-            &state.decision.returned,
-        )
-            .hash(&mut events);
-        times.push(st);
-        cpu_times.push(cpu);
-        load.push(ld);
+    let mut timer = PhaseTimer::new(steps);
+    for _ in 0..steps {
+        sim.step(resolver.as_mut(), &mut timer);
     }
+    let PhaseTimer {
+        times,
+        cpu_times,
+        load,
+        events,
+        ..
+    } = timer;
     let peak = peak_rss_mb();
     let (uavs, report) = sim.finish();
     let mut h = std::collections::hash_map::DefaultHasher::new();

@@ -36,7 +36,7 @@ use crate::math::{Real, Vec3, horizontal};
 use crate::network::BroadPhase;
 use crate::resolve::NoResolution;
 use crate::scenario::Scenario;
-use crate::sim::Simulation;
+use crate::sim::{Observer, Phase, Simulation, StepView};
 
 /// The CSV header of the table, in column order.
 pub const DETECT_CSV_HEADER: &str =
@@ -334,15 +334,40 @@ pub fn each_scenario_row(
         return Ok(());
     }
     let max_steps = (params.max_time_s / dt).ceil().max(0.0) as u64;
-    // The simulator's own schedule with no resolution: the same guidance, the same steps.
+    // The simulator's own schedule with no resolution, the table an observer of its
+    // detection: the same guidance, the same steps.
     let mut sim = Simulation::new(scenario, BroadPhase::Grid);
-    let mut resolver = NoResolution;
+    let mut rows = PairRows {
+        scenario,
+        th,
+        f,
+        error: None,
+    };
     let mut step = 0u64;
-    while step < max_steps && sim.fleet().any_active() {
-        let t = sim.t();
-        sim.plan();
-        let mut decided = sim.detect();
-        let traffic = sim.picture().traffic();
+    while step < max_steps && sim.fleet().any_active() && rows.error.is_none() {
+        sim.step(&mut NoResolution, &mut rows);
+        step += 1;
+    }
+    rows.error.map_or(Ok(()), Err)
+}
+
+/// The observer that turns each step's sensed picture into rows: every pair of active UAVs
+/// close enough to be in alert, at the planned velocities.
+struct PairRows<'s, 'f> {
+    scenario: &'s Scenario,
+    th: &'s AlertThresholds,
+    f: &'f mut dyn FnMut(DetectRow) -> io::Result<()>,
+    /// The first error of `f`; the flight stops there.
+    error: Option<io::Error>,
+}
+
+impl Observer for PairRows<'_, '_> {
+    fn on_phase_end(&mut self, phase: Phase, view: &StepView<'_, '_>) {
+        if phase != Phase::Detect || self.error.is_some() {
+            return;
+        }
+        let th = self.th;
+        let traffic = view.sim.picture().traffic();
         let n = traffic.len();
         for i in 0..n {
             if !traffic.active[i] {
@@ -356,23 +381,22 @@ pub fn each_scenario_row(
                 let r = traffic.pos[j] - traffic.pos[i];
                 let reach = th.t_ta_s * (vi.length() + vj.length()) + th.dmod_m;
                 if horizontal(r).length() <= reach {
-                    f(DetectRow::new(
-                        t,
-                        scenario.uavs[i].id.as_str(),
-                        scenario.uavs[j].id.as_str(),
+                    let row = DetectRow::new(
+                        view.t,
+                        self.scenario.uavs[i].id.as_str(),
+                        self.scenario.uavs[j].id.as_str(),
                         r,
                         vj - vi,
                         th,
-                    ))?;
+                    );
+                    if let Err(e) = (self.f)(row) {
+                        self.error = Some(e);
+                        return;
+                    }
                 }
             }
         }
-        sim.resolve(&mut decided, &mut resolver);
-        sim.returns(&mut decided);
-        sim.advance();
-        step += 1;
     }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -502,6 +502,11 @@ impl ThreatNetwork {
         out
     }
 
+    /// The pairs (i, j), i < j, in traffic alert.
+    pub fn alerts(&self) -> &BTreeSet<(usize, usize)> {
+        &self.alerts
+    }
+
     /// Whether UAV `k` is in any alerting pair.
     ///
     /// # Complexity

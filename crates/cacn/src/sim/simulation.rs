@@ -4,6 +4,7 @@
 //! of the schedule that `sim::run` flies, `cacn bench` times and `cacn detect` tabulates.
 
 use super::fleet::{Fleet, Uav};
+use super::observe::{Observer, Phase, StepView};
 use super::plant::{Plant, StillAir};
 use super::sensor::{PerfectSensor, Sensor};
 use crate::math::{Real, Vec3};
@@ -123,6 +124,11 @@ impl<'a> Simulation<'a> {
         }
     }
 
+    /// The parameters of the flight.
+    pub fn params(&self) -> &'a Params {
+        self.params
+    }
+
     /// Every UAV, in scenario order.
     pub fn uavs(&self) -> &[Uav] {
         self.fleet.uavs()
@@ -223,6 +229,42 @@ impl<'a> Simulation<'a> {
             .collect();
         self.steps += 1;
         self.t = self.steps as Real * dt;
+        arrived
+    }
+
+    /// One whole step, the one schedule of every use of the simulator: [`Self::plan`],
+    /// [`Self::detect`], [`Self::resolve`] with `resolver`, [`Self::returns`],
+    /// [`Self::advance`], with `observer` told of the beginning and the end of each. Returns
+    /// the UAVs that arrived during the step.
+    pub fn step(&mut self, resolver: &mut dyn Resolver, observer: &mut dyn Observer) -> Vec<usize> {
+        let t = self.t;
+        let view =
+            |sim: &Self, step: Option<&Step>, arrived: &[usize], phase, o: &mut dyn Observer| {
+                o.on_phase_end(
+                    phase,
+                    &StepView {
+                        sim,
+                        step,
+                        arrived,
+                        t,
+                    },
+                )
+            };
+        observer.on_phase_begin(Phase::Plan);
+        self.plan();
+        view(self, None, &[], Phase::Plan, observer);
+        observer.on_phase_begin(Phase::Detect);
+        let mut step = self.detect();
+        view(self, Some(&step), &[], Phase::Detect, observer);
+        observer.on_phase_begin(Phase::Resolve);
+        self.resolve(&mut step, resolver);
+        view(self, Some(&step), &[], Phase::Resolve, observer);
+        observer.on_phase_begin(Phase::Returns);
+        self.returns(&mut step);
+        view(self, Some(&step), &[], Phase::Returns, observer);
+        observer.on_phase_begin(Phase::Advance);
+        let arrived = self.advance();
+        view(self, Some(&step), &arrived, Phase::Advance, observer);
         arrived
     }
 
