@@ -1,11 +1,45 @@
 //! # cacn: cooperative multi-UAV collision avoidance based on a complex network
 //!
-//! An implementation of the CACN method: UAVs in 3D flight ([`motion`]), TCAS-like traffic
-//! alerts ([`detect`]), the threat network of the airspace ([`network`]), the choice of one key
-//! UAV per collision space ([`select`]) and of its sense, climb or descend ([`sense`]), and the
-//! resolution loop of the paper's Algorithm 1 ([`resolve`], [`sim`]), with the paper's metrics
-//! ([`metrics`]). `docs/spec.md` settles what the paper leaves ambiguous; the paper's
-//! equation numbers mark where each formula is implemented.
+//! An implementation of the CACN method (Algorithm 1 of the paper, DOI 10.3390/app9193943):
+//! TCAS-like traffic alerts ([`detect`]), the threat network of the airspace ([`network`]), the
+//! choice of one key UAV per collision space ([`select`]), its sense and manoeuvre and the
+//! residual threat ([`resolve::cn`]), beside the baselines ([`resolve`]).
+//! `docs/spec.md` settles what the paper leaves ambiguous; the paper's equation numbers mark
+//! where each formula is implemented.
+//!
+//! ## Picture in, commands out
+//! Every algorithm reads a [`picture::Picture`] (per track position, velocity, intent and
+//! whether it cooperates) and answers with [`picture::Command`]s; [`step`] is the
+//! host-independent half of a step (detection, holds, resolver, returns). Hosts drive it:
+//! - [`sim`], the simulator: truth ([`sim::Fleet`]), a [`sim::Sensor`] that fills the picture,
+//!   a [`sim::Plant`] that applies the commands and moves the fleet, and [`sim::Observer`]s
+//!   (the run's record, the bench's timer, the detect table) on the one schedule of
+//!   [`sim::Simulation::step`];
+//! - [`advise`], a recorded DAIDALUS trace replayed through a resolver, without the simulator;
+//! - a live service or a Python host, on [`step::decide`].
+//!
+//! Around them: scenario files ([`scenario`]), families ([`generate`]), the paper's metrics
+//! ([`metrics`]), run outputs ([`output`], [`run_folder`], `plot`), Monte Carlo batches
+//! ([`experiment`]) and the per-step bench ([`mod@bench`]).
+//!
+//! # Examples
+//! ```
+//! use cacn::{Scenario, UavSpec, math::Vec3};
+//! // Two UAVs head-on at 100 m, 2 km apart.
+//! let scenario = Scenario {
+//!     uavs: vec![
+//!         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None },
+//!         UavSpec { id: "B".into(), start: Vec3::new(2000.0, 0.0, 100.0), goal: Vec3::new(0.0, 0.0, 100.0), speed_mps: None },
+//!     ],
+//!     ..Scenario::default()
+//! };
+//! let mut resolver = cacn::resolver_by_name("contraction", 1).unwrap();
+//! let run = cacn::sim::run(&scenario, resolver.as_mut());
+//! assert_eq!(run.summary.los_events, 0);
+//! assert_eq!(run.summary.arrived, 2);
+//! ```
+
+#![warn(missing_docs)]
 
 pub mod advise;
 pub mod atomic;
@@ -30,6 +64,7 @@ pub mod scenario;
 pub mod select;
 
 pub use params::Params;
+pub use resolve::{Resolver, resolver_by_name};
 pub use scenario::{Scenario, UavSpec};
 pub mod metrics;
 pub mod sim;

@@ -20,7 +20,7 @@
 //! step from the current w to the nearer end, n its direction, and each half-space becomes a
 //! half-line on A's vertical speed, v_z ≥ v_Az + u/2 or v_z ≤ v_Az + u/2; B's is the mirror
 //! image (a UAV reaching its goal before the CPA takes no share and the other the whole,
-//! [`super::responsibility`]). A tie of the two ends (the level co-altitude pair) sends the
+//! [`super::common::responsibility`]). A tie of the two ends (the level co-altitude pair) sends the
 //! lower index up. The half-lines of all of A's neighbours are intersected with the hard limits
 //! (the pitch bound, and the floor and the ceiling within one step); the vertical speed nearest
 //! the route's one (A's preferred velocity) is taken, or the middle of the tightest bounds
@@ -158,7 +158,7 @@ pub enum VerticalHalfLine {
 /// ORCA's half-line on the vertical speed of UAV `a` induced by UAV `b` (module docs), or
 /// `None` when no vertical speed brings them within m·S within T_TA (or before one of them
 /// arrives), or when `a` arrives first and leaves the avoidance to `b`
-/// ([`super::responsibility`]; otherwise each takes half).
+/// ([`super::common::responsibility`]; otherwise each takes half).
 ///
 /// # Complexity
 /// O(1).

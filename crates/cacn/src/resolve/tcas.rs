@@ -21,7 +21,7 @@
 //! not beyond the UAV's altitude) is not flown; the other UAV's advisory, which alone gives
 //! m·S, resolves the pair. A UAV that reaches its goal before the CPA keeps its route and the
 //! other resolves alone, against the intruder's altitude at that arrival
-//! ([`super::responsibility`]).
+//! ([`super::common::responsibility`]).
 //!
 //! Multi-threat: only the most urgent intruder is resolved, and the advisory follows it when it
 //! changes. Tried and dropped: keeping the intruder of the advisory in force among the threats
@@ -50,7 +50,7 @@ pub struct Encounter {
     /// Modified tau, or the time to CPA when not closing (s): the processing order.
     pub urgency: Real,
     /// Until when the encounter matters (s): the horizontal CPA, or the arrival of the UAV that
-    /// leaves first ([`super::responsibility`]).
+    /// leaves first ([`super::common::responsibility`]).
     pub t_cpa: Real,
     /// Whether this UAV reaches its goal first, before the CPA: it keeps its route.
     pub leaves_first: bool,
