@@ -2,7 +2,7 @@
 //! line, and whatever it accepts is written as TOML and read again unchanged.
 #![no_main]
 
-use cacn::scenario::bluesky::import_str;
+use cacn::formats::bluesky::import_str;
 use cacn::scenario::{Format, parse_str, to_toml_string};
 use libfuzzer_sys::fuzz_target;
 

@@ -2,8 +2,9 @@
 //! and every trace it accepts can be turned into the detection table on both Earth models.
 #![no_main]
 
-use cacn::detect::{AlertThresholds, parse_daa};
+use cacn::detect::AlertThresholds;
 use cacn::detect_table::daa_rows;
+use cacn::formats::daa::parse_daa;
 use cacn::geo::Ellipsoid;
 use libfuzzer_sys::fuzz_target;
 

@@ -10,7 +10,7 @@
 //!
 //! # Examples
 //! ```
-//! let trace = cacn::detect::parse_daa(
+//! let trace = cacn::formats::daa::parse_daa(
 //!     "NAME, sx, sy, sz, vx, vy, vz, time\n\
 //!      [none], [m], [m], [m], [m/s], [m/s], [m/s], [s]\n\
 //!      A, 0, 0, 100, 10, 0, 0, 0\n\
@@ -25,7 +25,7 @@
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 
-use crate::detect::{DaaPosition, DaaTrace};
+use crate::formats::daa::{DaaPosition, DaaTrace};
 use crate::geo::{Ellipsoid, TangentPlane};
 use crate::math::{Real, Vec3};
 use crate::params::Params;
@@ -320,7 +320,7 @@ impl<'a> AdvisoryCsvWriter<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::detect::parse_daa;
+    use crate::formats::daa::parse_daa;
     use crate::resolve::resolver_by_name;
 
     fn head_on() -> DaaTrace {

@@ -30,7 +30,8 @@
 
 use std::io::{self, Write};
 
-use crate::detect::{AlertThresholds, DaaTrace, PairGeometry};
+use crate::detect::{AlertThresholds, PairGeometry};
+use crate::formats::daa::DaaTrace;
 use crate::geo::Ellipsoid;
 use crate::math::{Real, Vec3, horizontal};
 use crate::network::BroadPhase;
@@ -228,7 +229,7 @@ pub fn write_detect_csv<W: Write + ?Sized>(rows: &[DetectRow], w: &mut W) -> io:
 
 /// The table of a `.daa` trace: at each time, in time order, the ownship against every other
 /// aircraft in file order, in the tangent plane of `earth` at the ownship
-/// ([`DaaSnapshot::local_states`](crate::detect::DaaSnapshot::local_states)). Use
+/// ([`DaaSnapshot::local_states`](crate::formats::daa::DaaSnapshot::local_states)). Use
 /// [`Ellipsoid::DAIDALUS_SPHERE`] to reproduce DAIDALUS's numbers, [`Ellipsoid::WGS84`] for
 /// the exact geometry of WGS-84 positions (ranges differ by up to about 0.3%).
 ///
@@ -402,7 +403,7 @@ impl Observer for PairRows<'_, '_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::detect::parse_daa;
+    use crate::formats::daa::parse_daa;
     use crate::params::Params;
     use crate::scenario::UavSpec;
 

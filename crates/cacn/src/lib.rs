@@ -48,6 +48,7 @@ pub mod case_study;
 pub mod detect;
 pub mod detect_table;
 pub mod experiment;
+pub mod formats;
 pub mod generate;
 pub mod geo;
 pub mod math;

@@ -2,10 +2,10 @@
 //! miles imports with the right metres and metres per second, and its first traffic alert
 //! comes at the step the geometry gives.
 
+use cacn::formats::bluesky::{FOOT_M, KNOT_MPS, NAUTICAL_MILE_M, import_str};
 use cacn::geo::Ellipsoid;
 use cacn::picture::EventKind;
 use cacn::resolve::resolver_by_name;
-use cacn::scenario::bluesky::{FOOT_M, KNOT_MPS, NAUTICAL_MILE_M, import_str};
 use cacn::scenario::{Format, parse_str, to_toml_string};
 
 /// Two aircraft on the equator, 0.09° of longitude apart, flying at each other at 5000 ft:

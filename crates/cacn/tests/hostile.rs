@@ -333,7 +333,7 @@ fn none_negative_extra_time_z_snapped_at_arrival() {
 fn detect_antipodal_aircraft_are_refused_not_put_at_range_0() {
     let text = "NAME lat lon alt vx vy vz time\n[none] [deg] [deg] [ft] [knot] [knot] [fpm] [s]\n\
                 own 10 20 1000 0 100 0 0\nfar -10 -160 1000 0 100 0 0\n";
-    let e = cacn::detect::parse_daa(text).unwrap_err();
+    let e = cacn::formats::daa::parse_daa(text).unwrap_err();
     assert_eq!(e.line, Some(4));
     assert!(
         e.to_string()
@@ -342,7 +342,7 @@ fn detect_antipodal_aircraft_are_refused_not_put_at_range_0() {
     );
     // A quarter of the Earth away is refused too; 80° is placed.
     let near = text.replace("far -10 -160", "far 10 100");
-    assert!(cacn::detect::parse_daa(&near).is_ok());
+    assert!(cacn::formats::daa::parse_daa(&near).is_ok());
 }
 
 #[test]
@@ -355,7 +355,7 @@ fn detect_longitude_1e308_and_other_absurd_values_are_refused() {
         ("a 0 0 0 1e9 0 0 0", "vx"),
         ("a 0 0 0 0 0 0 1e300", "time"),
     ] {
-        let e = cacn::detect::parse_daa(&format!("{head}{row}\n")).unwrap_err();
+        let e = cacn::formats::daa::parse_daa(&format!("{head}{row}\n")).unwrap_err();
         assert_eq!(e.line, Some(2), "{row}");
         assert!(
             e.to_string().contains(&format!("column `{column}`")),
@@ -363,8 +363,8 @@ fn detect_longitude_1e308_and_other_absurd_values_are_refused() {
         );
         assert!(e.to_string().contains("is outside ["), "{row}: {e}");
     }
-    let e =
-        cacn::detect::parse_daa("NAME sx sy sz vx vy vz time\na 1e308 0 0 0 0 0 0\n").unwrap_err();
+    let e = cacn::formats::daa::parse_daa("NAME sx sy sz vx vy vz time\na 1e308 0 0 0 0 0 0\n")
+        .unwrap_err();
     assert!(e.to_string().contains("column `sx`"), "{e}");
 }
 
@@ -373,8 +373,8 @@ fn daa_file_size_is_capped() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("big.daa");
     let f = std::fs::File::create(&path).unwrap();
-    f.set_len(cacn::detect::MAX_DAA_BYTES + 1).unwrap();
-    let e = cacn::detect::load_daa(&path).unwrap_err();
+    f.set_len(cacn::formats::daa::MAX_DAA_BYTES + 1).unwrap();
+    let e = cacn::formats::daa::load_daa(&path).unwrap_err();
     assert!(e.to_string().contains("larger than 64 MiB"), "{e}");
 }
 

@@ -6,7 +6,7 @@ use std::io::{self, BufWriter};
 use std::path::PathBuf;
 
 use cacn::advise::{AdvisoryCsvWriter, each_advisory};
-use cacn::detect::load_daa;
+use cacn::formats::daa::load_daa;
 use cacn::params::Params;
 use cacn::resolve::resolver_by_name;
 

@@ -6,10 +6,11 @@ use std::io::{self, BufWriter};
 use std::path::{Path, PathBuf};
 
 use cacn::Scenario;
-use cacn::detect::{AlertThresholds, DaaTrace, load_daa};
+use cacn::detect::AlertThresholds;
 use cacn::detect_table::{
     DetectCsvWriter, DetectRow, each_daa_row, each_scenario_row, scenario_table_budget,
 };
+use cacn::formats::daa::{DaaTrace, load_daa};
 use cacn::geo::Ellipsoid;
 use cacn::params::Params;
 

@@ -1,10 +1,10 @@
 //! `cacn import bluesky FILE.scn`: a BlueSky scenario as a cacn scenario file.
 //!
-//! What is read and how units convert: [`cacn::scenario::bluesky`] (and `docs/scenarios.md`).
+//! What is read and how units convert: [`cacn::formats::bluesky`] (and `docs/scenarios.md`).
 
 use std::path::{Path, PathBuf};
 
-use cacn::scenario::bluesky::{ImportOptions, NAUTICAL_MILE_M, import_str_with};
+use cacn::formats::bluesky::{ImportOptions, NAUTICAL_MILE_M, import_str_with};
 use cacn::scenario::{Format, Scenario, to_json_string, to_toml_string};
 
 use crate::error::{CliError, io_error};

@@ -3,16 +3,11 @@
 
 mod alert;
 mod cpa;
-mod daa;
 
 pub use alert::{AlertThresholds, PairGeometry, VerticalIntent, traffic_alert};
 pub use cpa::{
     HorizontalCpa, closest_approach_within, horizontal_cpa, interval_within, modified_tau,
     time_to_coaltitude,
-};
-pub use daa::{
-    DaaAircraft, DaaError, DaaErrorKind, DaaPosition, DaaSnapshot, DaaTrace, LocalState,
-    MAX_DAA_BYTES, load_daa, parse_daa,
 };
 
 use crate::math::Vec3;

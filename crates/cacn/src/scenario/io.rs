@@ -7,11 +7,11 @@ use std::io::{self, Read};
 use std::path::Path;
 
 use super::Scenario;
-use super::bluesky;
 use super::error::{Problem, ScenarioError};
 use super::locate::{LineIndex, Tree};
 use super::raw::RawScenario;
 use super::validate::non_finite;
+use crate::formats::bluesky;
 
 /// The largest scenario file read (32 MiB, about 240,000 UAVs): a guard against being
 /// pointed at a device or a huge unrelated file. Reading TOML takes about 35 bytes of memory
@@ -26,7 +26,7 @@ pub enum Format {
     Toml,
     /// JSON (`.json`), the same structure, for programs.
     Json,
-    /// A BlueSky scenario (`.scn`), imported by [`super::bluesky`]; read only.
+    /// A BlueSky scenario (`.scn`), imported by [`crate::formats::bluesky`]; read only.
     BlueSky,
 }
 
@@ -70,7 +70,8 @@ impl fmt::Display for Format {
 /// Reads, parses and validates the scenario file at `path`.
 ///
 /// The format is chosen by the extension (`.toml`, `.json`, `.scn` for a BlueSky scenario,
-/// imported by [`super::bluesky`]), or else by [`Format::sniff`]. Errors name the file as given, with one [`Problem`] per fault: a file
+/// imported by [`crate::formats::bluesky`]), or else by [`Format::sniff`]. Errors name the
+/// file as given, with one [`Problem`] per fault: a file
 /// that cannot be read, is empty, is not UTF-8 text or holds binary data; the first syntax
 /// or type error (including misspelt keys) with its line and column; or else every
 /// semantic problem of [`Scenario::validate`], each located at its value in the file.

@@ -9,9 +9,10 @@
 //! scenario back; [`describe`] summarises one for people.
 //!
 //! Positions are `[x, y, z]` metres (local east-north-up) or, with an `[origin]` table,
-//! `{ lat_deg, lon_deg, alt_m }` on WGS-84. A BlueSky `.scn` file is read too ([`bluesky`],
-//! chosen by the extension or [`Format::BlueSky`]); [`json_schema`] describes the file format
-//! for editors; [`trajectories_geojson`] puts a run back on a map.
+//! `{ lat_deg, lon_deg, alt_m }` on WGS-84. A BlueSky `.scn` file is read too
+//! ([`crate::formats::bluesky`], chosen by the extension or [`Format::BlueSky`]);
+//! [`json_schema`] describes the file format for editors; [`trajectories_geojson`] puts a run
+//! back on a map.
 //!
 //! ```
 //! use cacn::scenario::{Format, parse_str, to_json_string};
@@ -40,7 +41,6 @@
 //! assert!(bad.to_string().starts_with("bad.toml:2:6: uav[0].id: id must not be empty"));
 //! ```
 
-pub mod bluesky;
 mod describe;
 mod error;
 pub mod geojson;
@@ -65,6 +65,7 @@ pub use io::{
     Format, MAX_FILE_BYTES, load, load_with_bytes, parse_str, read_text, to_json_string,
     to_toml_string,
 };
+pub(crate) use raw::place;
 pub use schema::json_schema;
 pub use validate::{
     ALTITUDE_RANGE_M, MAX_DISTANCE_M, MAX_HORIZON_S, MAX_HORIZONTAL_M, MAX_ID_CHARS, MAX_MARGIN,

@@ -205,7 +205,7 @@ impl RawScenario {
 /// 1e-9 m: otherwise an exact tie of the metric scenario (two UAVs at one altitude) would be
 /// broken by rounding noise in the geographic one, and the two would fly differently. A
 /// micrometre is far below any positioning accuracy.
-pub(super) fn place(g: GeoPoint, origin: GeoPoint) -> Vec3 {
+pub(crate) fn place(g: GeoPoint, origin: GeoPoint) -> Vec3 {
     let snap = |v: Real| (v * 1e6).round() / 1e6;
     let p = geodetic_to_enu(g, origin);
     Vec3::new(snap(p.x), snap(p.y), snap(p.z))

@@ -69,12 +69,10 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::error::{Problem, ScenarioError};
-use super::raw::place;
-use super::{Scenario, UavSpec};
 use crate::geo::{GeoPoint, enu_to_geodetic};
 use crate::math::{Real, Vec3};
 use crate::params::Params;
+use crate::scenario::{Problem, Scenario, ScenarioError, UavSpec, place};
 
 /// One foot (m), exactly.
 pub const FOOT_M: Real = 0.3048;
@@ -113,7 +111,7 @@ impl Default for ImportOptions {
 ///
 /// # Examples
 /// ```
-/// use cacn::scenario::bluesky::{KNOT_MPS, import_str};
+/// use cacn::formats::bluesky::{KNOT_MPS, import_str};
 /// let s = import_str(
 ///     "00:00:00.00>CRE A,M600,0,0,90,FL010,20\n00:00:00.00>CRE B M600 0 0.02 270 1000 20\n",
 ///     "pair.scn",
