@@ -4,9 +4,9 @@
 
 use cacn::Scenario;
 use cacn::geo::{GeoPoint, enu_to_geodetic};
-use cacn::output::event_json;
+use cacn::output::{event_json, trajectories_geojson};
 use cacn::resolve::resolver_by_name;
-use cacn::scenario::{Format, parse_str, to_json_string, to_toml_string, trajectories_geojson};
+use cacn::scenario::{Format, parse_str, to_json_string, to_toml_string};
 use cacn::sim::RunResult;
 use serde_json::Value;
 

@@ -222,7 +222,7 @@ pub fn execute(
     }
     if let Some(origin) = origin {
         let path = stage.join("trajectories.geojson");
-        cacn::scenario::write_trajectories_geojson(&run, origin, &path)
+        cacn::output::write_trajectories_geojson(&run, origin, &path)
             .map_err(|e| io_error(&dir.join("trajectories.geojson"), e))?;
         written.push(path);
     }

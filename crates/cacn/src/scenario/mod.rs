@@ -11,8 +11,8 @@
 //! Positions are `[x, y, z]` metres (local east-north-up) or, with an `[origin]` table,
 //! `{ lat_deg, lon_deg, alt_m }` on WGS-84. A BlueSky `.scn` file is read too
 //! ([`crate::formats::bluesky`], chosen by the extension or [`Format::BlueSky`]);
-//! [`json_schema`] describes the file format for editors; [`trajectories_geojson`] puts a run
-//! back on a map.
+//! [`json_schema`] describes the file format for editors;
+//! [`crate::output::trajectories_geojson`] puts a run back on a map.
 //!
 //! ```
 //! use cacn::scenario::{Format, parse_str, to_json_string};
@@ -43,7 +43,6 @@
 
 mod describe;
 mod error;
-pub mod geojson;
 mod io;
 mod locate;
 mod raw;
@@ -60,7 +59,6 @@ use crate::params::Params;
 
 pub use describe::describe;
 pub use error::{Problem, ScenarioError};
-pub use geojson::{trajectories_geojson, write_trajectories_geojson};
 pub use io::{
     Format, MAX_FILE_BYTES, load, load_with_bytes, parse_str, read_text, to_json_string,
     to_toml_string,
@@ -94,7 +92,7 @@ pub struct UavSpec {
 /// `{ lat_deg, lon_deg, alt_m }` instead, with an `[origin]`: they are converted on reading
 /// ([`crate::geo::geodetic_to_enu`], exact, then rounded to the micrometre so that a metric
 /// scenario written geographically reads back bit for bit) and the origin is kept, so outputs can be put back
-/// on a map ([`trajectories_geojson`]). Deserialising with serde directly accepts both forms
+/// on a map ([`crate::output::trajectories_geojson`]). Deserialising with serde directly accepts both forms
 /// too; [`parse_str`] does the same with every problem located.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, try_from = "raw::RawScenario")]

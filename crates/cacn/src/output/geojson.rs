@@ -13,15 +13,10 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
+use super::round;
 use crate::geo::{EnuFrame, GeoPoint};
 use crate::math::Vec3;
 use crate::sim::RunResult;
-
-/// Rounds to `decimals` places so that files are short and stable.
-fn round(x: f64, decimals: i32) -> f64 {
-    let f = 10f64.powi(decimals);
-    (x * f).round() / f
-}
 
 /// The FeatureCollection of `run`'s trajectories, the local frame placed at `origin` (the
 /// scenario's, or one chosen to put a metric scenario on a map).

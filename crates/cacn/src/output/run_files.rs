@@ -1,7 +1,6 @@
 //! The output folder of a run: `summary.json`, `trajectories.csv`, `events.jsonl`,
 //! `edges.csv` and, when the run had an alert, `network.json` (every file, column and key is
-//! described in `docs/outputs.md`). Numbers are written with fixed precision so that the same
-//! run gives the same bytes.
+//! described in `docs/outputs.md`).
 
 use std::fs;
 use std::io::{self, BufWriter, Write};
@@ -10,6 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 use serde_json::{Value, json};
 
+use super::round;
 use crate::metrics::Summary;
 use crate::params::Params;
 use crate::picture::{Event, EventKind};
@@ -200,12 +200,6 @@ pub fn write_trajectories(run: &RunResult, w: &mut impl Write) -> io::Result<()>
     }
     csv.flush()?;
     Ok(())
-}
-
-/// Rounds to a fixed number of decimals so that JSON numbers are short and stable.
-fn round(x: f64, decimals: i32) -> f64 {
-    let f = 10f64.powi(decimals);
-    (x * f).round() / f
 }
 
 /// One event as the JSON object of `events.jsonl`.
