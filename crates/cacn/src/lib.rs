@@ -63,6 +63,7 @@ pub mod resolve;
 pub mod run_folder;
 pub mod scenario;
 pub mod select;
+pub mod spatial;
 
 pub use params::Params;
 pub use resolve::{Resolver, resolver_by_name};
