@@ -141,7 +141,7 @@ impl<'a> Cells<'a> {
     fn get(self, c: usize) -> &'a str {
         match self {
             Self::Strings(s) => s.get(c).map(String::as_str).unwrap_or(""),
-            Self::Record(r) => r.get(c + super::files::KEYS.len()).unwrap_or(""),
+            Self::Record(r) => r.get(c + super::table::KEYS.len()).unwrap_or(""),
         }
     }
 }

@@ -25,6 +25,55 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.json";
 /// The manifest of a finished batch folder, written last.
 pub const MANIFEST_FILE: &str = "manifest.json";
 
+/// One row per (size, run, method): `size,run,seed,method`, then [`super::metric_columns`].
+pub const RESULTS_FILE: &str = "results.csv";
+/// Statistics per (size, method) ([`super::aggregate()`]).
+pub const SUMMARY_FILE: &str = "summary.csv";
+/// Paired differences between methods on the same scenarios.
+pub const PAIRED_FILE: &str = "paired.csv";
+/// The summary as markdown tables.
+pub const SUMMARY_MD_FILE: &str = "summary.md";
+/// Wall times per run: `size,run,seed,method,compute_s,detect_s,resolve_s`.
+pub const TIMING_FILE: &str = "timing.csv";
+/// Wall-time statistics per (size, method).
+pub const TIMING_SUMMARY_FILE: &str = "timing_summary.csv";
+/// The wall-time statistics as a markdown table.
+pub const TIMING_MD_FILE: &str = "timing.md";
+/// The [`BatchSpec`], for [`super::merge_into`].
+pub const BATCH_FILE: &str = "batch.json";
+/// The plots, when the `plot` feature is on; `compute.svg` shows wall times.
+pub const PLOT_FILES: [&str; 6] = [
+    "extra_time.svg",
+    "conflicts.svg",
+    "los.svg",
+    "compute.svg",
+    "extra_time_box.svg",
+    "pareto.svg",
+];
+
+/// Every file a finished batch folder holds besides `manifest.json` (plots only with the
+/// `plot` feature).
+pub(crate) const OUTPUT_FILES: [&str; 15] = [
+    RESULTS_FILE,
+    PARQUET_FILE,
+    SUMMARY_FILE,
+    PAIRED_FILE,
+    SUMMARY_MD_FILE,
+    TIMING_FILE,
+    TIMING_SUMMARY_FILE,
+    TIMING_MD_FILE,
+    BATCH_FILE,
+    PLOT_FILES[0],
+    PLOT_FILES[1],
+    PLOT_FILES[2],
+    PLOT_FILES[3],
+    PLOT_FILES[4],
+    PLOT_FILES[5],
+];
+
+/// The Parquet copy of `results.csv`.
+pub const PARQUET_FILE: &str = "results.parquet";
+
 /// What `.partial/checkpoint.json` holds: the rows of the batch's slice safely written, and
 /// the lengths of the two tables then (what follows, written after it, is cut off on resume).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -67,7 +116,7 @@ pub(crate) fn is_batch_file(name: &str) -> bool {
     name == LOCK_FILE
         || name == PARTIAL_DIR
         || name == MANIFEST_FILE
-        || super::files::OUTPUT_FILES.contains(&name)
+        || OUTPUT_FILES.contains(&name)
         || name.starts_with(".tmp-")
 }
 

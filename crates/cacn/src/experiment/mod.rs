@@ -50,14 +50,15 @@ pub use aggregate::{
     AGGREGATED, Aggregate, MetricStats, TimingAggregate, aggregate, aggregate_timing,
 };
 pub use files::{
-    BATCH_FILE, CHECKPOINT_INTERVAL, Finished, FolderOptions, PAIRED_FILE, PLOT_FILES,
-    RESULTS_FILE, SUMMARY_FILE, SUMMARY_MD_FILE, TIMING_FILE, TIMING_MD_FILE, TIMING_SUMMARY_FILE,
-    merge_into, read_batch_dir, run_batch_into, write_batch,
+    CHECKPOINT_INTERVAL, Finished, FolderOptions, merge_into, read_batch_dir, run_batch_into,
+    write_batch,
 };
 pub use folder::{
-    CHECKPOINT_FILE, Checkpoint, FileDigest, LOCK_FILE, MANIFEST_FILE, Manifest, PARTIAL_DIR,
+    BATCH_FILE, CHECKPOINT_FILE, Checkpoint, FileDigest, LOCK_FILE, MANIFEST_FILE, Manifest,
+    PAIRED_FILE, PARQUET_FILE, PARTIAL_DIR, PLOT_FILES, RESULTS_FILE, SUMMARY_FILE,
+    SUMMARY_MD_FILE, TIMING_FILE, TIMING_MD_FILE, TIMING_SUMMARY_FILE,
 };
-pub use parquet::{PARQUET_FILE, ROW_GROUP};
+pub use parquet::ROW_GROUP;
 pub use run::{
     BatchResults, ResultRow, TimingRow, WINDOW_PER_THREAD, run_batch, run_rows, scenario_for,
 };

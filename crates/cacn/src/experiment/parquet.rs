@@ -20,11 +20,8 @@ use parquet::file::properties::WriterProperties;
 use parquet::schema::types::ColumnPath;
 
 use super::ExperimentError;
-use super::files::KEYS;
 use super::stream::TableReader;
-
-/// The Parquet copy of `results.csv`.
-pub const PARQUET_FILE: &str = "results.parquet";
+use super::table::KEYS;
 
 /// Rows per row group: a few megabytes of column buffers at 30 columns, whatever the row
 /// count (the writer holds one row group, encoded, besides the one being built).
@@ -228,6 +225,7 @@ pub(crate) fn write_parquet(csv: &Path, out: &Path) -> Result<(), ExperimentErro
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::PARQUET_FILE;
     use arrow_array::{Array, BooleanArray, Float64Array, Int64Array, StringArray};
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 

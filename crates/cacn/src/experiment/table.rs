@@ -6,6 +6,8 @@ use serde_json::Value;
 
 use crate::metrics::Summary;
 
+/// The key columns of `results.csv` and `timing.csv`.
+pub(crate) const KEYS: [&str; 4] = ["size", "run", "seed", "method"];
 /// The keys of `summary.json` that are wall times, not deterministic: they go to
 /// `timing.csv`, not `results.csv`.
 pub const TIMING_KEYS: [&str; 3] = ["compute_s", "detect_s", "resolve_s"];
