@@ -40,3 +40,32 @@ impl fmt::Display for CliError {
 pub fn io_error(path: &std::path::Path, e: std::io::Error) -> CliError {
     CliError::other(format!("cannot write {}: {e}", path.display()))
 }
+
+/// An invalid or unreadable scenario file is bad input (exit 2); the message names the file,
+/// the field and the line.
+impl From<cacn::scenario::ScenarioError> for CliError {
+    fn from(e: cacn::scenario::ScenarioError) -> Self {
+        Self::input(e.to_string())
+    }
+}
+
+/// An unreadable run folder is bad input (exit 2), named with its file and line.
+impl From<cacn::run_folder::ReadError> for CliError {
+    fn from(e: cacn::run_folder::ReadError) -> Self {
+        Self::input(e.to_string())
+    }
+}
+
+/// A batch's bad input (arguments, folders, generation) exits 2, any other failure (writing
+/// the folder) 1.
+impl From<cacn::experiment::ExperimentError> for CliError {
+    fn from(e: cacn::experiment::ExperimentError) -> Self {
+        use cacn::experiment::ExperimentError;
+        match e {
+            ExperimentError::Input { .. } | ExperimentError::Generate { .. } => {
+                Self::input(e.to_string())
+            }
+            _ => Self::other(e.to_string()),
+        }
+    }
+}

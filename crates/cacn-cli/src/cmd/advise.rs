@@ -10,7 +10,7 @@ use cacn::formats::daa::load_daa;
 use cacn::params::Params;
 use cacn::resolve::resolver_by_name;
 
-use crate::cmd::run::{MethodArg, method_values};
+use crate::cmd::common::{MethodArg, method_values};
 use crate::error::{CliError, io_error};
 
 /// Arguments of `cacn advise`.

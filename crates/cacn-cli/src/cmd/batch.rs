@@ -6,11 +6,10 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use cacn::experiment::{
-    self, Aggregate, BatchSpec, ExperimentError, Family, Finished, FolderOptions, Shard,
-};
+use cacn::experiment::{self, Aggregate, BatchSpec, Family, Finished, FolderOptions, Shard};
 use clap::{Subcommand, ValueEnum};
 
+use crate::cmd::common::MAX_THREADS;
 use crate::error::CliError;
 
 /// Arguments of `cacn batch`.
@@ -131,7 +130,7 @@ pub struct RunArgs {
     pub route_m: Option<f64>,
     /// Altitude band of the starts, LOW,HIGH (m) [default: 500,800].
     #[arg(long = "band-m", alias = "altitude-m", value_name = "LOW,HIGH",
-          value_parser = crate::cmd::args::parse_band, allow_negative_numbers = true)]
+          value_parser = crate::cmd::common::parse_band, allow_negative_numbers = true)]
     pub band_m: Option<(f64, f64)>,
     /// Output folder (default: cacn-out/batch); created.
     #[arg(long)]
@@ -161,9 +160,6 @@ impl std::str::FromStr for ShardArg {
         }
     }
 }
-
-/// The most worker threads of a batch.
-pub(crate) const MAX_THREADS: usize = 4096;
 
 impl RunArgs {
     /// The shard of this run.
@@ -260,15 +256,6 @@ impl RunArgs {
     }
 }
 
-fn cli_error(e: ExperimentError) -> CliError {
-    match e {
-        ExperimentError::Input { .. } | ExperimentError::Generate { .. } => {
-            CliError::input(e.to_string())
-        }
-        _ => CliError::other(e.to_string()),
-    }
-}
-
 impl Args {
     /// The checks of the options before any work: the batch description of a run.
     ///
@@ -336,7 +323,7 @@ fn run_batch(args: RunArgs) -> Result<(), CliError> {
     };
     let finished = pool.install(|| experiment::run_batch_into(&out, &spec, options, &tick));
     bar.finish_and_clear();
-    let finished = finished.map_err(cli_error)?;
+    let finished = finished?;
     let elapsed = clock.elapsed().as_secs_f64();
     let shard = spec
         .shard
@@ -368,7 +355,7 @@ fn merge(args: MergeArgs) -> Result<(), CliError> {
         force: args.force,
         ..FolderOptions::default()
     };
-    let finished = experiment::merge_into(&args.dirs, &args.out, options).map_err(cli_error)?;
+    let finished = experiment::merge_into(&args.dirs, &args.out, options)?;
     crate::stdout::print(&format!(
         "merged {} folders: {} runs of {} scenarios\n",
         args.dirs.len(),

@@ -5,7 +5,7 @@ use cacn::bench::{BenchOptions, BenchRun, PAPER_DENSITY_PER_KM2, StepTimes, run 
 use cacn::network::BroadPhase;
 use serde_json::json;
 
-use crate::cmd::run::MethodArg;
+use crate::cmd::common::MethodArg;
 use crate::error::CliError;
 
 /// Arguments of `cacn bench`.
@@ -22,7 +22,7 @@ pub struct Args {
     #[arg(long, default_value_t = PAPER_DENSITY_PER_KM2, hide_default_value = true)]
     pub density: f64,
     /// Resolution method.
-    #[arg(long, default_value = "contraction", value_parser = crate::cmd::run::method_values())]
+    #[arg(long, default_value = "contraction", value_parser = crate::cmd::common::method_values())]
     pub method: MethodArg,
     /// Also run the all-pairs reference and report the speedup.
     #[arg(long)]
@@ -38,7 +38,7 @@ pub struct Args {
     pub threads: usize,
     /// Altitude band of the UAVs, LOW,HIGH (m).
     #[arg(long = "band-m", alias = "band", value_name = "LOW,HIGH", default_value = "500,800",
-          value_parser = crate::cmd::args::parse_band, allow_negative_numbers = true)]
+          value_parser = crate::cmd::common::parse_band, allow_negative_numbers = true)]
     pub band: (f64, f64),
     /// Cruise speed (m/s).
     #[arg(long = "speed-mps", alias = "speed", default_value_t = 10.0)]
@@ -83,10 +83,10 @@ impl Args {
                 self.steps
             )));
         }
-        if self.threads > crate::cmd::batch::MAX_THREADS {
+        if self.threads > crate::cmd::common::MAX_THREADS {
             return Err(CliError::input(format!(
                 "--threads: at most {}",
-                crate::cmd::batch::MAX_THREADS
+                crate::cmd::common::MAX_THREADS
             )));
         }
         range("--density", self.density, (0.001, 10_000.0), "UAVs per km²")?;

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use cacn::output::Provenance;
 
-use crate::cmd::run::{MethodArg, OutputArgs, execute, method_values};
+use crate::cmd::common::{MethodArg, OutputArgs, method_values};
+use crate::cmd::run::execute;
 use crate::error::CliError;
 
 /// Arguments of `cacn demo`.

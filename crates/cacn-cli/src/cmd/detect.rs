@@ -90,8 +90,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let th = thresholds(&args, &Params::default())?;
         Input::Daa(trace, th)
     } else {
-        let scenario =
-            cacn::scenario::load(&args.input).map_err(|e| CliError::input(e.to_string()))?;
+        let scenario = cacn::scenario::load(&args.input)?;
         scenario_table_budget(&scenario).map_err(|e| CliError::input(format!("{file}: {e}")))?;
         let th = thresholds(&args, &scenario.params)?;
         Input::Scenario(Box::new(scenario), th)

@@ -77,7 +77,7 @@ pub struct Args {
     #[arg(long = "radius-m", allow_negative_numbers = true)]
     pub radius_m: Option<f64>,
     /// Altitude band of the starts, LOW,HIGH (m) (random-circle, random-airspace).
-    #[arg(long = "band-m", value_name = "LOW,HIGH", value_parser = crate::cmd::args::parse_band,
+    #[arg(long = "band-m", value_name = "LOW,HIGH", value_parser = crate::cmd::common::parse_band,
           allow_negative_numbers = true)]
     pub band_m: Option<(f64, f64)>,
     /// Lowest altitude of the band (m): the old spelling of --band-m's LOW.
@@ -392,5 +392,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
             lines.join("\n")
         )));
     }
-    crate::cmd::import::write_scenario(&scenario, args.out.as_deref())
+    crate::cmd::common::write_scenario(&scenario, args.out.as_deref())
 }

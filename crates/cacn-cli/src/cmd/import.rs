@@ -2,12 +2,12 @@
 //!
 //! What is read and how units convert: [`cacn::formats::bluesky`] (and `docs/scenarios.md`).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use cacn::formats::bluesky::{ImportOptions, NAUTICAL_MILE_M, import_str_with};
-use cacn::scenario::{Format, Scenario, to_json_string, to_toml_string};
 
-use crate::error::{CliError, io_error};
+use crate::cmd::common::write_scenario;
+use crate::error::CliError;
 
 /// Arguments of `cacn import`.
 #[derive(clap::Args, Debug)]
@@ -63,36 +63,7 @@ fn bluesky(a: BlueskyArgs) -> Result<(), CliError> {
         a.file.display().to_string()
     };
     // Capped at the size of a scenario file, UTF-8, `-` for standard input.
-    let text = cacn::scenario::read_text(&a.file).map_err(|e| CliError::input(e.to_string()))?;
-    let scenario =
-        import_str_with(&text, &name, &options).map_err(|e| CliError::input(e.to_string()))?;
+    let text = cacn::scenario::read_text(&a.file)?;
+    let scenario = import_str_with(&text, &name, &options)?;
     write_scenario(&scenario, a.out.as_deref())
-}
-
-/// Writes `scenario` to `out` (TOML, or JSON for a `.json` name) or, without `out` or for
-/// `-`, to standard output.
-pub fn write_scenario(scenario: &Scenario, out: Option<&Path>) -> Result<(), CliError> {
-    let out = out.filter(|p| p.as_os_str() != "-");
-    let json = out.is_some_and(|p| Format::from_extension(p) == Some(Format::Json));
-    let text = if json {
-        to_json_string(scenario)
-    } else {
-        to_toml_string(scenario)
-    }
-    .map_err(|e| CliError::other(e.to_string()))?;
-    let limit = cacn::scenario::MAX_FILE_BYTES;
-    if text.len() as u64 > limit {
-        return Err(CliError::input(format!(
-            "the scenario would take {} MiB, more than the {} MiB a scenario file may hold: \
-             it could not be read back; ask for fewer UAVs",
-            text.len() >> 20,
-            limit >> 20
-        )));
-    }
-    match out {
-        // Written whole or not at all: a full disk leaves no truncated scenario.
-        Some(path) => cacn::atomic::write_file(path, |w| w.write_all(text.as_bytes()))
-            .map_err(|e| io_error(path, e)),
-        None => crate::stdout::print(&text),
-    }
 }

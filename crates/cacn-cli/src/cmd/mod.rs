@@ -1,10 +1,10 @@
 //! One module per subcommand: its arguments and its `run`.
 
 pub mod advise;
-pub mod args;
 pub mod batch;
 pub mod bench;
 pub mod cn;
+pub mod common;
 pub mod completions;
 pub mod demo;
 pub mod detect;

@@ -19,8 +19,7 @@ pub struct Args {
 
 /// Reads the folder and writes the SVG plots and `replay.html` into it.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let run =
-        cacn::run_folder::read_run_folder(&args.dir).map_err(|e| CliError::input(e.to_string()))?;
+    let run = cacn::run_folder::read_run_folder(&args.dir)?;
     let mut written = cacn::plot::write_run_plots(&run, &args.dir)
         .map_err(|e| CliError::other(format!("plotting: {e}")))?;
     if !args.no_html {

@@ -2,7 +2,6 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 
 use cacn::Scenario;
 use cacn::output::Provenance;
@@ -10,24 +9,8 @@ use cacn::picture::EventKind;
 use cacn::resolve::resolver_by_name;
 use cacn::sim::RunResult;
 
+use crate::cmd::common::{MethodArg, OutputArgs, method_values};
 use crate::error::{CliError, io_error};
-
-/// A `--method` value, checked against the registry when parsed.
-#[derive(Debug, Clone)]
-pub struct MethodArg(pub String);
-
-impl FromStr for MethodArg {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match cacn::resolve::registry::method(s) {
-            Some(_) => Ok(MethodArg(s.to_string())),
-            None => Err(cacn::resolve::UnknownMethod {
-                name: s.to_string(),
-            }
-            .to_string()),
-        }
-    }
-}
 
 /// Arguments of `cacn run`.
 #[derive(clap::Args, Debug)]
@@ -50,49 +33,9 @@ pub struct Args {
     pub cn: crate::cmd::cn::CnArgs,
 }
 
-/// The `--method` values with their one-line meanings, for `--help` and completions.
-pub fn method_values() -> impl clap::builder::TypedValueParser<Value = MethodArg> {
-    use clap::builder::{PossibleValue, TypedValueParser};
-    let values = cacn::resolve::registry::REGISTRY
-        .iter()
-        .map(|m| PossibleValue::new(m.name).help(m.about));
-    clap::builder::PossibleValuesParser::new(values).map(MethodArg)
-}
-
-/// What a run writes besides `summary.json` and `events.jsonl`, and what it prints; shared by
-/// `run` and `demo`.
-#[derive(clap::Args, Debug, Clone, Default)]
-pub struct OutputArgs {
-    /// Also write trajectories.geojson (RFC 7946: longitude, latitude, height), the local
-    /// frame placed at the scenario's origin table or at --origin.
-    #[arg(long)]
-    pub geojson: bool,
-    /// Where to put a scenario without an origin table on the Earth for --geojson: LAT,LON
-    /// or LAT,LON,ALT (degrees, degrees, metres on WGS-84).
-    #[arg(long, value_name = "LAT,LON[,ALT]", value_parser = parse_origin, allow_hyphen_values = true)]
-    pub origin: Option<cacn::geo::GeoPoint>,
-    /// Write into an output folder that holds files cacn did not write (they are kept).
-    #[arg(long)]
-    pub force: bool,
-    /// Write replay.html, the page that plays the run in a browser (the default).
-    #[arg(long, overrides_with = "no_html")]
-    pub html: bool,
-    /// Do not write replay.html.
-    #[arg(long, overrides_with = "html")]
-    pub no_html: bool,
-    /// Write only summary.json, events.jsonl, edges.csv and network.json: no trajectories,
-    /// plots or replay page (for large runs).
-    #[arg(long)]
-    pub summary_only: bool,
-    /// Print nothing on success (errors still go to stderr).
-    #[arg(long, short)]
-    pub quiet: bool,
-}
-
 /// Loads and runs the scenario.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (mut scenario, bytes) = cacn::scenario::load_with_bytes(&args.scenario)
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let (mut scenario, bytes) = cacn::scenario::load_with_bytes(&args.scenario)?;
     scenario.params.cn = args.cn.apply(scenario.params.cn);
     scenario.run_budget().map_err(|p| {
         CliError::input(
@@ -109,30 +52,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
         args.out,
         &args.output,
     )
-}
-
-/// A `--origin` value: `LAT,LON` or `LAT,LON,ALT`, a valid WGS-84 point.
-fn parse_origin(s: &str) -> Result<cacn::geo::GeoPoint, String> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if !(2..=3).contains(&parts.len()) {
-        return Err(format!("expected LAT,LON or LAT,LON,ALT, got {s:?}"));
-    }
-    let mut v = [0.0; 3];
-    for (slot, part) in v.iter_mut().zip(&parts) {
-        *slot = part
-            .parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("{part:?} is not a finite number"))?;
-    }
-    let (lo, hi) = cacn::scenario::ALTITUDE_RANGE_M;
-    if v[0].abs() > 90.0 || v[1].abs() > 180.0 || !(lo..=hi).contains(&v[2]) {
-        return Err(format!(
-            "latitude must be within [-90, 90], longitude within [-180, 180] and altitude \
-             within [{lo}, {hi}] m, got {s:?}"
-        ));
-    }
-    Ok(cacn::geo::GeoPoint::new(v[0], v[1], v[2]))
 }
 
 /// The origin of the GeoJSON of `scenario`: its own, or `--origin`; an error when it has

@@ -14,7 +14,6 @@ pub struct Args {
 /// Loads and validates the scenario; prints its summary and `ok`, or fails with every
 /// problem found (exit code 2), one `file:line:column: field: message` per line.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let scenario =
-        cacn::scenario::load(&args.scenario).map_err(|e| CliError::input(e.to_string()))?;
+    let scenario = cacn::scenario::load(&args.scenario)?;
     crate::stdout::print(&format!("{}ok\n", cacn::scenario::describe(&scenario)))
 }
