@@ -330,28 +330,13 @@ impl Args {
                 set(&mut o.altitude_m, self.altitude_m);
             }
         }
-        let count = expected_count(&g);
+        let count = g.uav_count();
         if count == 0 || count > MAX_UAVS {
             return Err(CliError::input(format!(
                 "the {family} scenario would hold {count} UAVs; give between 1 and {MAX_UAVS}"
             )));
         }
         Ok(g)
-    }
-}
-
-/// The number of UAVs the generator is asked for (saturating).
-fn expected_count(g: &Generator) -> usize {
-    match g {
-        Generator::HeadOn(_)
-        | Generator::Crossing(_)
-        | Generator::Overtake(_)
-        | Generator::ClimbThrough(_) => 2,
-        Generator::Circle(o) => o.n,
-        Generator::RandomCircle(o) => o.n,
-        Generator::RandomAirspace(o) => o.n,
-        Generator::Streams(o) => o.flows.saturating_mul(o.per_flow),
-        Generator::Grid(o) => o.rows.saturating_add(o.cols),
     }
 }
 
@@ -371,7 +356,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut scenario = generator.build();
     scenario.params.seed = args.seed.unwrap_or(scenario.params.seed);
     let family = generator.family();
-    let wanted = expected_count(&generator);
+    let wanted = generator.uav_count();
     if scenario.uavs.len() < wanted {
         return Err(CliError::input(format!(
             "could place only {} of {wanted} UAVs at least 1.5 separations apart; \
