@@ -8,8 +8,9 @@
 //! runs, then methods as given, with the columns of `results.csv`.
 
 use cacn::experiment::{
-    BatchSpec, Family, ResultRow, metric_cells, metric_columns, run_batch, scenario_for,
+    BatchSpec, ResultRow, metric_cells, metric_columns, run_batch, scenario_for,
 };
+use cacn::generate::{Generator, RandomAirspace, RandomCircle};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyType};
 use serde_json::Value;
@@ -125,14 +126,15 @@ pub fn batch<'py>(
                     "density and route_m are options of family=\"random-airspace\"",
                 ));
             }
-            let d = cacn::generate::RandomCircle::default();
-            Family::Circle {
+            let d = RandomCircle::default();
+            Generator::RandomCircle(RandomCircle {
                 radius_m: radius_m.unwrap_or(d.radius_m),
                 altitude_m: band_m.unwrap_or(d.altitude_m),
                 goal_jitter_rad: goal_jitter_deg
                     .map(f64::to_radians)
                     .unwrap_or(d.goal_jitter_rad),
-            }
+                ..d
+            })
         }
         "random-airspace" | "airspace" => {
             if radius_m.is_some() || goal_jitter_deg.is_some() {
@@ -140,12 +142,13 @@ pub fn batch<'py>(
                     "radius_m and goal_jitter_deg are options of family=\"random-circle\"",
                 ));
             }
-            let d = cacn::generate::RandomAirspace::default();
-            Family::Airspace {
+            let d = RandomAirspace::default();
+            Generator::RandomAirspace(RandomAirspace {
                 density_per_km2: density.unwrap_or(d.density_per_km2),
                 route_m: route_m.unwrap_or(d.route_m),
                 altitude_m: band_m.unwrap_or(d.altitude_m),
-            }
+                ..d
+            })
         }
         other => {
             return Err(bad_input(format!(

@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use cacn::detect::AlertThresholds;
-use cacn::formats::daa::load_daa;
 use cacn::detect_table::{DetectRow, each_daa_row, each_scenario_row, scenario_table_budget};
+use cacn::formats::daa::load_daa;
 use cacn::geo::Ellipsoid;
 use cacn::scenario::{MAX_DISTANCE_M, MAX_HORIZON_S};
 use pyo3::prelude::*;

@@ -6,7 +6,8 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use cacn::experiment::{self, Aggregate, BatchSpec, Family, Finished, FolderOptions, Shard};
+use cacn::experiment::{self, Aggregate, BatchSpec, Finished, FolderOptions, Shard};
+use cacn::generate::{Generator, RandomAirspace, RandomCircle};
 use clap::{Subcommand, ValueEnum};
 
 use crate::cmd::common::MAX_THREADS;
@@ -218,12 +219,13 @@ impl RunArgs {
                         "--density and --route-m are options of --family random-airspace",
                     ));
                 }
-                let d = cacn::generate::RandomCircle::default();
-                Family::Circle {
+                let d = RandomCircle::default();
+                Generator::RandomCircle(RandomCircle {
                     radius_m: self.radius_m.unwrap_or(d.radius_m),
                     altitude_m: altitude_m.unwrap_or(d.altitude_m),
                     goal_jitter_rad: jitter_rad.unwrap_or(d.goal_jitter_rad),
-                }
+                    ..d
+                })
             }
             FamilyArg::Airspace => {
                 if self.radius_m.is_some() || jitter_rad.is_some() {
@@ -231,12 +233,13 @@ impl RunArgs {
                         "--radius-m and --goal-jitter-deg are options of --family random-circle",
                     ));
                 }
-                let d = cacn::generate::RandomAirspace::default();
-                Family::Airspace {
+                let d = RandomAirspace::default();
+                Generator::RandomAirspace(RandomAirspace {
                     density_per_km2: self.density.unwrap_or(d.density_per_km2),
                     route_m: self.route_m.unwrap_or(d.route_m),
                     altitude_m: altitude_m.unwrap_or(d.altitude_m),
-                }
+                    ..d
+                })
             }
         };
         let mut params = cacn::Params::default();

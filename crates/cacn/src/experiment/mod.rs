@@ -43,6 +43,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use crate::generate::{Generator, RandomAirspace, RandomCircle};
 use crate::math::Real;
 use crate::params::Params;
 
@@ -66,65 +67,76 @@ pub use seed::scenario_seed;
 pub use stream::MAX_RECORD_BYTES;
 pub use table::{TIMING_KEYS, metric_cells, metric_columns};
 
-/// The scenario family of a batch.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Family {
-    /// The paper's random encounters ([`crate::generate::random_circle`]): starts on a circle,
-    /// goals near the opposite point.
-    Circle {
-        /// Radius of the start circle (m). A larger one is used for a size whose 1.5 S start
-        /// gaps would take more than half of the circumference: see [`Family::radius_for`].
-        radius_m: Real,
-        /// Altitude band of starts and goals (m).
-        altitude_m: (Real, Real),
-        /// Largest angular perturbation of a goal from the opposite point (rad).
-        goal_jitter_rad: Real,
-    },
-    /// Random airspace at a density ([`crate::generate::random_airspace`]).
-    Airspace {
-        /// UAVs per km² of the square of starts.
-        density_per_km2: Real,
-        /// Length of every route (m).
-        route_m: Real,
-        /// Altitude band of the starts (m).
-        altitude_m: (Real, Real),
-    },
-}
+/// How `batch.json` writes a batch's family: its options without the count and the seed,
+/// which every scenario sets (the count from its size, the seed from [`scenario_seed`]), and
+/// `kind` its name in the batch (`circle` for [`Generator::RandomCircle`], `airspace` for
+/// [`Generator::RandomAirspace`], the random families, the only ones a batch draws).
+mod family_file {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-impl Default for Family {
-    fn default() -> Self {
-        let d = crate::generate::RandomCircle::default();
-        Self::Circle {
-            radius_m: d.radius_m,
-            altitude_m: d.altitude_m,
-            goal_jitter_rad: d.goal_jitter_rad,
-        }
-    }
-}
+    use crate::generate::{Generator, RandomAirspace, RandomCircle};
+    use crate::math::Real;
 
-impl Family {
-    /// The family's name: `circle` or `airspace`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Circle { .. } => "circle",
-            Self::Airspace { .. } => "airspace",
-        }
+    #[derive(Serialize, Deserialize)]
+    #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+    enum Written {
+        Circle {
+            radius_m: Real,
+            altitude_m: (Real, Real),
+            goal_jitter_rad: Real,
+        },
+        Airspace {
+            density_per_km2: Real,
+            route_m: Real,
+            altitude_m: (Real, Real),
+        },
     }
 
-    /// The start-circle radius used for `size` UAVs (m), for [`Family::Circle`]: the radius
-    /// asked for, or the smallest radius at which the 1.5 S gaps between starts take at most
-    /// half of the circumference (size · 1.5 S / π), whichever is larger. With S = 35 m the
-    /// asked-for 1000 m holds up to 59 UAVs; 90 UAVs fly from 1504 m, 120 from 2005 m.
-    /// `None` for other families.
-    pub fn radius_for(&self, size: usize, params: &Params) -> Option<Real> {
-        match self {
-            Self::Circle { radius_m, .. } => {
-                let needed = size as Real * 1.5 * params.separation_m / std::f64::consts::PI;
-                Some(radius_m.max(needed))
+    pub fn serialize<S: Serializer>(g: &Generator, s: S) -> Result<S::Ok, S::Error> {
+        match g {
+            Generator::RandomCircle(o) => Written::Circle {
+                radius_m: o.radius_m,
+                altitude_m: o.altitude_m,
+                goal_jitter_rad: o.goal_jitter_rad,
+            },
+            Generator::RandomAirspace(o) => Written::Airspace {
+                density_per_km2: o.density_per_km2,
+                route_m: o.route_m,
+                altitude_m: o.altitude_m,
+            },
+            other => {
+                return Err(serde::ser::Error::custom(format!(
+                    "the {} family is not drawn by a batch",
+                    other.family()
+                )));
             }
-            Self::Airspace { .. } => None,
         }
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Generator, D::Error> {
+        Ok(match Written::deserialize(d)? {
+            Written::Circle {
+                radius_m,
+                altitude_m,
+                goal_jitter_rad,
+            } => Generator::RandomCircle(RandomCircle {
+                radius_m,
+                altitude_m,
+                goal_jitter_rad,
+                ..RandomCircle::default()
+            }),
+            Written::Airspace {
+                density_per_km2,
+                route_m,
+                altitude_m,
+            } => Generator::RandomAirspace(RandomAirspace {
+                density_per_km2,
+                route_m,
+                altitude_m,
+                ..RandomAirspace::default()
+            }),
+        })
     }
 }
 
@@ -276,8 +288,12 @@ pub const MAX_METHODS: usize = 32;
 pub struct BatchSpec {
     /// The version of cacn that ran it; shards of different versions are not merged.
     pub cacn_version: String,
-    /// The scenario family and its options (`kind` is its name).
-    pub family: Family,
+    /// The scenario family and its options, as `cacn generate` takes them; the count and the
+    /// seed of each scenario are its size and [`scenario_seed`]. Only the random families
+    /// ([`Generator::RandomCircle`], [`Generator::RandomAirspace`]) are drawn by a batch;
+    /// `batch.json` writes them as `{"kind": "circle" | "airspace", ...options}`.
+    #[serde(with = "family_file")]
+    pub family: Generator,
     /// UAV counts, in the order of the output.
     pub sizes: Vec<usize>,
     /// Runs per UAV count.
@@ -298,7 +314,7 @@ impl Default for BatchSpec {
     fn default() -> Self {
         Self {
             cacn_version: env!("CARGO_PKG_VERSION").to_string(),
-            family: Family::default(),
+            family: Generator::RandomCircle(RandomCircle::default()),
             sizes: vec![24, 30, 36, 42, 48],
             runs: 100,
             methods: ["random", "degree", "contraction", "none"]
@@ -339,6 +355,21 @@ impl BatchSpec {
     /// The rows of this folder's slice: scenarios × methods.
     pub fn slice_rows(&self) -> u64 {
         self.slice_len() * self.methods.len() as u64
+    }
+
+    /// The start-circle radius used for `size` UAVs (m), for [`Generator::RandomCircle`]: the
+    /// radius asked for, or the smallest radius at which the 1.5 S gaps between starts take at
+    /// most half of the circumference (size · 1.5 S / π), whichever is larger. With S = 35 m
+    /// the asked-for 1000 m holds up to 59 UAVs; 90 UAVs fly from 1504 m, 120 from 2005 m.
+    /// `None` for other families.
+    pub fn circle_radius(&self, size: usize) -> Option<Real> {
+        match &self.family {
+            Generator::RandomCircle(o) => {
+                let needed = size as Real * 1.5 * self.params.separation_m / std::f64::consts::PI;
+                Some(o.radius_m.max(needed))
+            }
+            _ => None,
+        }
     }
 
     /// Checks the spec: at least one size, run and method; no size of 0 or above 10 000;
@@ -403,11 +434,12 @@ impl BatchSpec {
             }
         };
         match &self.family {
-            Family::Circle {
+            Generator::RandomCircle(RandomCircle {
                 radius_m,
                 altitude_m,
                 goal_jitter_rad,
-            } => {
+                ..
+            }) => {
                 if !(radius_m.is_finite() && *radius_m > 0.0) {
                     return Err(format!("--radius-m: {radius_m} must be a positive number"));
                 }
@@ -416,11 +448,12 @@ impl BatchSpec {
                 }
                 band(*altitude_m)?;
             }
-            Family::Airspace {
+            Generator::RandomAirspace(RandomAirspace {
                 density_per_km2,
                 route_m,
                 altitude_m,
-            } => {
+                ..
+            }) => {
                 if !(density_per_km2.is_finite()
                     && *density_per_km2 > 0.0
                     && *density_per_km2 <= 200.0)
@@ -433,6 +466,12 @@ impl BatchSpec {
                     return Err(format!("--route-m: {route_m} must be a positive number"));
                 }
                 band(*altitude_m)?;
+            }
+            other => {
+                return Err(format!(
+                    "--family: a batch draws random-circle or random-airspace scenarios, not {}",
+                    other.family()
+                ));
             }
         }
         Ok(())

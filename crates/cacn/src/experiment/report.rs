@@ -3,10 +3,11 @@
 
 use std::fmt::Write as _;
 
+use super::BatchSpec;
 use super::aggregate::{AGGREGATED, Aggregate, PairedDifference, TimingAggregate};
 use super::stats::Moments;
 use super::table::{opt_number, push_record};
-use super::{BatchSpec, Family};
+use crate::generate::{Generator, RandomAirspace, RandomCircle};
 
 fn moments_cells(m: &Moments) -> [String; 3] {
     [opt_number(m.mean), opt_number(m.std), opt_number(m.ci95)]
@@ -185,16 +186,17 @@ fn interval(ci: Option<(f64, f64)>) -> String {
 /// The description of a batch, shared by both markdown files.
 fn describe(spec: &BatchSpec) -> String {
     let family = match &spec.family {
-        Family::Circle {
+        Generator::RandomCircle(RandomCircle {
             radius_m,
             altitude_m,
             goal_jitter_rad,
-        } => {
+            ..
+        }) => {
             let grown: Vec<String> = spec
                 .sizes
                 .iter()
                 .filter_map(|&n| {
-                    let r = spec.family.radius_for(n, &spec.params)?;
+                    let r = spec.circle_radius(n)?;
                     (r > *radius_m).then(|| format!("{n} UAVs: {r:.0} m"))
                 })
                 .collect();
@@ -211,14 +213,16 @@ fn describe(spec: &BatchSpec) -> String {
                 altitude_m.0, altitude_m.1
             )
         }
-        Family::Airspace {
+        Generator::RandomAirspace(RandomAirspace {
             density_per_km2,
             route_m,
             altitude_m,
-        } => format!(
+            ..
+        }) => format!(
             "random airspace, {density_per_km2} UAVs/km², routes {route_m} m, altitude {}–{} m",
             altitude_m.0, altitude_m.1
         ),
+        other => format!("{} scenarios", other.family()),
     };
     let shard = spec.shard.map_or(String::new(), |s| {
         format!(

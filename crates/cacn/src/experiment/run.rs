@@ -5,8 +5,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use rayon::prelude::*;
 
 use super::table::{TIMING_KEYS, metric_cells, metric_columns};
-use super::{BatchSpec, ExperimentError, Family, scenario_seed};
-use crate::generate::{RandomAirspace, RandomCircle, random_airspace, random_circle};
+use super::{BatchSpec, ExperimentError, scenario_seed};
+use crate::generate::{Generator, RandomAirspace, RandomCircle, random_airspace, random_circle};
 use crate::math::Real;
 use crate::metrics::Summary;
 use crate::resolve::{method_variant, resolver_by_name};
@@ -76,39 +76,26 @@ impl BatchResults {
 ///
 /// # Errors
 /// [`ExperimentError::Generate`] if the generator placed fewer than `size` UAVs.
-#[allow(clippy::needless_update)]
 pub fn scenario_for(
     spec: &BatchSpec,
     size: usize,
     run: usize,
 ) -> Result<Scenario, ExperimentError> {
     let seed = scenario_seed(spec.seed, size, run);
-    // `..Default::default()` keeps this compiling when a generator gains an option.
     let mut scenario = match &spec.family {
-        Family::Circle {
-            altitude_m,
-            goal_jitter_rad,
-            ..
-        } => random_circle(&RandomCircle {
+        Generator::RandomCircle(o) => random_circle(&RandomCircle {
             n: size,
-            radius_m: spec.family.radius_for(size, &spec.params).unwrap_or(1000.0),
-            altitude_m: *altitude_m,
-            goal_jitter_rad: *goal_jitter_rad,
+            radius_m: spec.circle_radius(size).unwrap_or(o.radius_m),
             seed,
-            ..RandomCircle::default()
+            ..o.clone()
         }),
-        Family::Airspace {
-            density_per_km2,
-            route_m,
-            altitude_m,
-        } => random_airspace(&RandomAirspace {
+        Generator::RandomAirspace(o) => random_airspace(&RandomAirspace {
             n: size,
-            density_per_km2: *density_per_km2,
-            route_m: *route_m,
-            altitude_m: *altitude_m,
             seed,
-            ..RandomAirspace::default()
+            ..o.clone()
         }),
+        // Refused by `BatchSpec::validate`; built as asked if called anyway.
+        other => other.build(),
     };
     if scenario.uavs.len() != size {
         return Err(ExperimentError::Generate {

@@ -51,7 +51,7 @@ impl RandomAirspace {
 /// Random airspace at a density (spec §9): `n` UAVs start uniformly at random in a square of
 /// √(n / density) km side centred on the origin, at random altitudes of the band, each on a
 /// level straight route of `route_m` in a uniformly random heading. Starts are at least 1.5
-/// separations apart (drawn again until they are), as in [`random_circle`].
+/// separations apart (drawn again until they are), as in [`random_circle`](super::random_circle).
 ///
 /// A square too dense to hold `n` such starts yields fewer UAVs after max(100 000, 20n + 1000)
 /// draws; check `uavs.len()` when the density is above about 200 per km².
