@@ -46,6 +46,8 @@ pub enum Command {
     Schema(cmd::schema::Args),
     /// Per-step cost of detect-and-resolve at scale, against the all-pairs reference.
     Bench(cmd::bench::Args),
+    /// Live service: the resolver on a fleet's MAVLink telemetry, advisories sent back.
+    Serve(cmd::serve::Args),
     /// Draw a run's plots and replay page again from the files of its folder.
     Plot(cmd::plot::Args),
     /// Print the shell completion script (bash, zsh, fish, elvish, powershell).
@@ -125,6 +127,7 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Import(a) => cmd::import::run(a),
         Command::Schema(a) => cmd::schema::run(a),
         Command::Bench(a) => cmd::bench::run(a),
+        Command::Serve(a) => cmd::serve::run(a),
         Command::Plot(a) => cmd::plot::run(a),
         Command::Completions(a) => cmd::completions::run(a),
         Command::Man(a) => cmd::man::run(a),
@@ -143,6 +146,7 @@ pub fn check(cli: &Cli) -> Result<(), CliError> {
         Command::Batch(a) => a.check(),
         Command::Detect(a) => a.check(),
         Command::Bench(a) => a.check(),
+        Command::Serve(a) => a.check(),
         _ => Ok(()),
     }
 }

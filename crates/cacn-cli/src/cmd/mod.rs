@@ -14,4 +14,5 @@ pub mod man;
 pub mod plot;
 pub mod run;
 pub mod schema;
+pub mod serve;
 pub mod validate;

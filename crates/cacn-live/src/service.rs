@@ -1,0 +1,961 @@
+//! The service loop: one UDP socket, packets read between ticks, a decision every tick, the
+//! advisories sent back, one log line per tick.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::Write;
+use std::net::{SocketAddr, UdpSocket};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use cacn::detect::closest_approach_within;
+use cacn::geo::{Ellipsoid, TangentPlane};
+use cacn::math::{Real, Vec3, horizontal};
+use mavlink::dialects::common::{
+    COLLISION_DATA, HEARTBEAT_DATA, MavAutopilot, MavCollisionAction, MavCollisionSrc,
+    MavCollisionThreatLevel, MavFrame, MavMessage, MavModeFlag, MavState, MavType,
+    PositionTargetTypemask, SET_POSITION_TARGET_GLOBAL_INT_DATA,
+};
+use mavlink::{MavHeader, MavlinkVersion, Message, SigningConfig, SigningData};
+use serde::Serialize;
+
+use crate::adapter::{Advisory, Decider, Phase, Sense, TrackIn};
+use crate::config::Config;
+use crate::tracks::{
+    EncounterState, FloodGuard, GeoState, SeqCheck, Streams, Table, TrackRef, Update, VehicleKey,
+};
+use crate::wire::{self, Reject};
+
+/// The service's own MAVLink system id (a ground-station id, as MAVProxy's and QGroundControl's).
+pub const SYSTEM_ID: u8 = 255;
+/// The service's component id: MAV_COMP_ID_OBSTACLE_AVOIDANCE.
+pub const COMPONENT_ID: u8 = 196;
+/// Datagrams per second one address may send on average (a MAVProxy relaying tens of
+/// vehicles stays below it); more are dropped unread and counted as flood.
+pub const FLOOD_RATE: Real = 2000.0;
+/// Burst allowance of [`FLOOD_RATE`] (datagrams).
+pub const FLOOD_BURST: Real = 2000.0;
+/// The set-point's fields that are ignored: all but the altitude (`alt`) and the vertical
+/// speed (`vz`): x, y, vx, vy, the accelerations, yaw and yaw rate.
+pub fn type_mask() -> PositionTargetTypemask {
+    PositionTargetTypemask::POSITION_TARGET_TYPEMASK_X_IGNORE
+        | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_Y_IGNORE
+        | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_VX_IGNORE
+        | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_VY_IGNORE
+        | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_AX_IGNORE
+        | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_AY_IGNORE
+        | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_AZ_IGNORE
+        | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_YAW_IGNORE
+        | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_YAW_RATE_IGNORE
+}
+/// A report from a new address within this distance of where a vehicle of the same system id
+/// is predicted is that vehicle on a new link, not a second aircraft (m).
+const SAME_VEHICLE_M: Real = 10.0;
+/// A track with no report for this long (or one tick, if longer) is coasting: flown on along
+/// its last velocity (s).
+const COAST_AFTER_S: Real = 1.0;
+/// Tracks silent this many times `--stale-s` are forgotten (their encounter state with them).
+const FORGET_FACTOR: Real = 20.0;
+/// Tick durations kept for the percentiles of the summary.
+const TICK_SAMPLES: usize = 1 << 16;
+
+/// What the service counted. Every refused frame is counted once, under the first check it
+/// failed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Counters {
+    /// Datagrams received.
+    pub datagrams: u64,
+    /// Frames accepted and decoded.
+    pub frames: u64,
+    /// MAVLink 1 frames among them (accepted only without a signing key).
+    pub mavlink1: u64,
+    /// Runs of bytes that are no frame, truncated frames, unreadable flags, invalid payloads.
+    pub malformed: u64,
+    /// Frames whose checksum does not match.
+    pub bad_crc: u64,
+    /// Frames of messages outside the common dialect.
+    pub unknown: u64,
+    /// Unsigned frames refused under `--signing-key`.
+    pub unsigned: u64,
+    /// Frames with a wrong or replayed signature.
+    pub bad_signature: u64,
+    /// Frames repeated (same stream, sequence number and message).
+    pub duplicate: u64,
+    /// Frames behind their stream's last sequence number.
+    pub reordered: u64,
+    /// Frames missing from the streams (sequence-number gaps).
+    pub lost: u64,
+    /// Datagrams dropped unread: their address was over its budget.
+    pub flood: u64,
+    /// Reports whose values are out of range (no fix, latitude beyond ±90°, absurd speed).
+    pub invalid: u64,
+    /// Position reports older than the one held (reordered in time).
+    pub stale_reports: u64,
+    /// New (address, system id) pairs whose system id another live vehicle holds.
+    pub sysid_clash: u64,
+    /// Vehicles that moved to a new address (same system id, same place).
+    pub address_moves: u64,
+    /// Reports refused because the track table is full.
+    pub table_full: u64,
+    /// Receive or send errors of the socket.
+    pub socket_errors: u64,
+    /// Frames sent.
+    pub sent: u64,
+    /// Ticks run.
+    pub ticks: u64,
+    /// Ticks that started more than half a tick late.
+    pub late_ticks: u64,
+}
+
+/// What the service did, for the summary printed when it stops.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Counters.
+    pub counters: Counters,
+    /// Seconds the service ran.
+    pub run_s: Real,
+    /// Decision rate (Hz).
+    pub rate_hz: Real,
+    /// Median tick time (ms), over the last 65,536 ticks.
+    pub tick_p50_ms: Real,
+    /// 99th percentile tick time (ms).
+    pub tick_p99_ms: Real,
+    /// Longest tick (ms).
+    pub tick_max_ms: Real,
+    /// Longest time from the start of one tick to the start of the next (ms): an advisory in
+    /// force is resent at every tick, so no advisory goes unsent for longer.
+    pub tick_interval_max_ms: Real,
+    /// Process CPU time (s).
+    pub cpu_s: Real,
+    /// Vehicles heard.
+    pub vehicles: usize,
+    /// ADS-B aircraft heard.
+    pub adsb: usize,
+    /// Most tracks in one picture.
+    pub max_tracks: usize,
+    /// Vehicles that received at least one advisory.
+    pub advised: usize,
+    /// Advisories sent (set-point and COLLISION pairs, resends included).
+    pub advisories_sent: u64,
+    /// Release messages sent (route-level set-point and COLLISION with action NONE).
+    pub releases_sent: u64,
+}
+
+impl std::fmt::Display for Summary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let c = &self.counters;
+        writeln!(
+            f,
+            "cacn serve: {} ticks at {} Hz in {:.1} s; tick p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms; CPU {:.2} s",
+            c.ticks,
+            self.rate_hz,
+            self.run_s,
+            self.tick_p50_ms,
+            self.tick_p99_ms,
+            self.tick_max_ms,
+            self.cpu_s
+        )?;
+        writeln!(
+            f,
+            "tracks: {} vehicles, {} ADS-B, at most {} in a picture; {} vehicles advised, {} advisories and {} releases sent ({} frames)",
+            self.vehicles,
+            self.adsb,
+            self.max_tracks,
+            self.advised,
+            self.advisories_sent,
+            self.releases_sent,
+            c.sent
+        )?;
+        writeln!(
+            f,
+            "frames: {} accepted ({} MAVLink 1) of {} datagrams; refused: {} malformed, {} bad CRC, {} unknown, {} unsigned, {} bad signature, {} duplicate, {} reordered, {} flood, {} invalid, {} older reports, {} table full",
+            c.frames,
+            c.mavlink1,
+            c.datagrams,
+            c.malformed,
+            c.bad_crc,
+            c.unknown,
+            c.unsigned,
+            c.bad_signature,
+            c.duplicate,
+            c.reordered,
+            c.flood,
+            c.invalid,
+            c.stale_reports,
+            c.table_full
+        )?;
+        write!(
+            f,
+            "streams: {} frames lost (sequence gaps); {} system-id clashes, {} address moves, {} socket errors, {} late ticks",
+            c.lost, c.sysid_clash, c.address_moves, c.socket_errors, c.late_ticks
+        )
+    }
+}
+
+/// A failure of the service.
+#[derive(Debug, thiserror::Error)]
+pub enum ServeError {
+    /// An option is out of range.
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+    /// The socket could not be bound.
+    #[error("cannot listen on {addr}: {source}")]
+    Bind {
+        /// The address.
+        addr: SocketAddr,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The log could not be opened or written.
+    #[error("cannot write the log {}: {source}", path.display())]
+    Log {
+        /// The log's path.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+/// One track of a tick's picture, as logged.
+#[derive(Debug, Clone, Serialize)]
+struct TrackLog {
+    id: String,
+    kind: &'static str,
+    lat: Real,
+    lon: Real,
+    alt_m: Real,
+    x_m: Real,
+    y_m: Real,
+    z_m: Real,
+    vx_mps: Real,
+    vy_mps: Real,
+    vz_mps: Real,
+    age_s: Real,
+    coasting: bool,
+    phase: Phase,
+}
+
+/// One advisory or release of a tick, as logged.
+#[derive(Debug, Clone, Serialize)]
+struct AdvisoryLog {
+    id: String,
+    sysid: u8,
+    phase: Phase,
+    sense: Sense,
+    target_alt_m: Real,
+    vz_down_mps: Real,
+    route_alt_m: Real,
+    intruder: Option<String>,
+    threat: &'static str,
+    t_cpa_s: Real,
+    horizontal_cpa_m: Real,
+    vertical_cpa_m: Real,
+}
+
+/// One log line.
+#[derive(Debug, Serialize)]
+struct TickLog<'a> {
+    tick: u64,
+    t_s: Real,
+    unix_s: Real,
+    tick_ms: Real,
+    tracks: Vec<TrackLog>,
+    alerts: Vec<[String; 2]>,
+    advisories: Vec<AdvisoryLog>,
+    counters: &'a Counters,
+}
+
+/// The live service.
+pub struct Service {
+    cfg: Config,
+    socket: UdpSocket,
+    decider: Decider,
+    table: Table,
+    streams: Streams,
+    flood: FloodGuard,
+    signing: Option<SigningData>,
+    plane: Option<TangentPlane>,
+    start: Instant,
+    log: Option<File>,
+    counters: Counters,
+    tick_ms: Vec<Real>,
+    tick_max_ms: Real,
+    tick_interval_max_ms: Real,
+    max_tracks: usize,
+    advised: std::collections::HashSet<VehicleKey>,
+    advisories_sent: u64,
+    releases_sent: u64,
+    next_heartbeat_s: Real,
+    out: Vec<(SocketAddr, Vec<u8>)>,
+}
+
+impl std::fmt::Debug for Service {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Service")
+            .field("listen", &self.socket.local_addr().ok())
+            .field("counters", &self.counters)
+            .finish()
+    }
+}
+
+fn track_id(r: &TrackRef) -> String {
+    match r {
+        TrackRef::Vehicle(k) => format!("{}@{}", k.sysid, k.addr),
+        TrackRef::Adsb(icao) => format!("adsb:{icao:06X}"),
+    }
+}
+
+/// One track of the tick being built.
+struct Picked {
+    r: TrackRef,
+    state: GeoState,
+    pos: Vec3,
+    vel: Vec3,
+    age_s: Real,
+}
+
+impl Service {
+    /// Checks `cfg`, binds its socket and opens its log (appending).
+    ///
+    /// # Errors
+    /// An option out of range, the socket, or the log.
+    pub fn bind(cfg: Config) -> Result<Self, ServeError> {
+        cfg.check()?;
+        let socket = UdpSocket::bind(cfg.listen).map_err(|source| ServeError::Bind {
+            addr: cfg.listen,
+            source,
+        })?;
+        let log = match &cfg.log {
+            Some(path) => Some(
+                File::options()
+                    .create(true)
+                    .append(true)
+                    .open(path)
+                    .map_err(|source| ServeError::Log {
+                        path: path.clone(),
+                        source,
+                    })?,
+            ),
+            None => None,
+        };
+        let decider = Decider::new(&cfg.method).map_err(|reason| crate::config::ConfigError {
+            option: "--method".into(),
+            reason,
+        })?;
+        let signing = cfg
+            .signing_key
+            .map(|k| SigningData::from_config(SigningConfig::new(k, 0, true, false)));
+        let plane = cfg.origin.map(|o| TangentPlane::new(o, Ellipsoid::WGS84));
+        Ok(Self {
+            cfg,
+            socket,
+            decider,
+            table: Table::default(),
+            streams: Streams::default(),
+            flood: FloodGuard::new(FLOOD_RATE, FLOOD_BURST),
+            signing,
+            plane,
+            start: Instant::now(),
+            log,
+            counters: Counters::default(),
+            tick_ms: Vec::new(),
+            tick_max_ms: 0.0,
+            tick_interval_max_ms: 0.0,
+            max_tracks: 0,
+            advised: Default::default(),
+            advisories_sent: 0,
+            releases_sent: 0,
+            next_heartbeat_s: 0.0,
+            out: Vec::new(),
+        })
+    }
+
+    /// The address the socket is bound to (the port the system chose for port 0).
+    pub fn local_addr(&self) -> Option<SocketAddr> {
+        self.socket.local_addr().ok()
+    }
+
+    /// The counters so far.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    fn now(&self) -> Real {
+        self.start.elapsed().as_secs_f64()
+    }
+
+    /// Runs until `stop` is set (a signal handler sets it: [`crate::stop_on_signals`]), then
+    /// returns the summary. The log holds one line per tick, each written whole.
+    ///
+    /// # Errors
+    /// The log could not be written.
+    pub fn run(&mut self, stop: &AtomicBool) -> Result<Summary, ServeError> {
+        let period = 1.0 / self.cfg.rate_hz;
+        let mut buf = vec![0u8; 65_536];
+        let mut next_tick = self.now() + period;
+        let mut last_tick = None;
+        while !stop.load(Ordering::Relaxed) {
+            let now = self.now();
+            if now >= next_tick {
+                let late = now - next_tick;
+                if late > 0.5 * period {
+                    self.counters.late_ticks += 1;
+                }
+                if late > period {
+                    // Behind by more than a tick: start the schedule again from now.
+                    next_tick = now;
+                }
+                if let Some(last) = last_tick {
+                    self.tick_interval_max_ms =
+                        self.tick_interval_max_ms.max((now - last) * 1000.0);
+                }
+                last_tick = Some(now);
+                self.tick(now)?;
+                next_tick += period;
+                continue;
+            }
+            let wait = (next_tick - now).clamp(0.0005, 0.1);
+            if self
+                .socket
+                .set_read_timeout(Some(Duration::from_secs_f64(wait)))
+                .is_err()
+            {
+                self.counters.socket_errors += 1;
+            }
+            match self.socket.recv_from(&mut buf) {
+                Ok((n, addr)) => {
+                    let t = self.now();
+                    self.receive(&buf[..n], addr, t);
+                }
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::WouldBlock
+                            | std::io::ErrorKind::TimedOut
+                            | std::io::ErrorKind::Interrupted
+                    ) => {}
+                Err(_) => self.counters.socket_errors += 1,
+            }
+        }
+        Ok(self.summary())
+    }
+
+    /// The summary of the run so far.
+    pub fn summary(&self) -> Summary {
+        let mut sorted = self.tick_ms.clone();
+        sorted.sort_by(|a, b| a.total_cmp(b));
+        let pct = |p: Real| {
+            if sorted.is_empty() {
+                0.0
+            } else {
+                let i = ((sorted.len() as Real - 1.0) * p).round() as usize;
+                sorted[i.min(sorted.len() - 1)]
+            }
+        };
+        Summary {
+            counters: self.counters,
+            run_s: self.now(),
+            rate_hz: self.cfg.rate_hz,
+            tick_p50_ms: pct(0.5),
+            tick_p99_ms: pct(0.99),
+            tick_max_ms: self.tick_max_ms,
+            tick_interval_max_ms: self.tick_interval_max_ms,
+            cpu_s: cpu_seconds(),
+            vehicles: self.table.vehicles.len(),
+            adsb: self.table.adsb.len(),
+            max_tracks: self.max_tracks,
+            advised: self.advised.len(),
+            advisories_sent: self.advisories_sent,
+            releases_sent: self.releases_sent,
+        }
+    }
+
+    /// Takes in one datagram from `addr` received at `t`.
+    pub fn receive(&mut self, datagram: &[u8], addr: SocketAddr, t: Real) {
+        self.counters.datagrams += 1;
+        if !self.flood.admit(addr, t) {
+            self.counters.flood += 1;
+            return;
+        }
+        let mut frames = Vec::new();
+        wire::frames(datagram, self.signing.as_ref(), |r| frames.push(r));
+        for r in frames {
+            match r {
+                Ok(frame) => self.accept(frame, addr, t),
+                Err(Reject::Malformed) => self.counters.malformed += 1,
+                Err(Reject::BadCrc) => self.counters.bad_crc += 1,
+                Err(Reject::Unknown) => self.counters.unknown += 1,
+                Err(Reject::Unsigned) => self.counters.unsigned += 1,
+                Err(Reject::BadSignature) => self.counters.bad_signature += 1,
+            }
+        }
+    }
+
+    fn accept(&mut self, frame: wire::Frame, addr: SocketAddr, t: Real) {
+        let Ok(sysid) = u8::try_from(frame.header.system_id) else {
+            self.counters.malformed += 1;
+            return;
+        };
+        let compid = frame.header.component_id;
+        match self.streams.check(
+            addr,
+            sysid,
+            compid,
+            frame.header.sequence,
+            frame.msg.message_id(),
+        ) {
+            SeqCheck::Duplicate => {
+                self.counters.duplicate += 1;
+                return;
+            }
+            SeqCheck::Reordered => self.counters.reordered += 1,
+            SeqCheck::InOrder { lost } => self.counters.lost += u64::from(lost),
+        }
+        self.counters.frames += 1;
+        if frame.version == MavlinkVersion::V1 {
+            self.counters.mavlink1 += 1;
+        }
+        let key = VehicleKey { addr, sysid };
+        match &frame.msg {
+            MavMessage::GLOBAL_POSITION_INT(m) => {
+                if !self.table.vehicles.contains_key(&key) {
+                    self.new_vehicle(key, m, t);
+                }
+                match self.table.position(key, compid, frame.version, m, t) {
+                    Update::Applied => {
+                        if self.plane.is_none()
+                            && let Some(s) = self.table.vehicles[&key].state
+                        {
+                            self.plane = Some(TangentPlane::new(s.at, Ellipsoid::WGS84));
+                        }
+                    }
+                    Update::Older => self.counters.stale_reports += 1,
+                    Update::Invalid => self.counters.invalid += 1,
+                    Update::Full => self.counters.table_full += 1,
+                }
+            }
+            MavMessage::HEARTBEAT(h) => {
+                if h.mavtype == MavType::MAV_TYPE_GCS {
+                    return;
+                }
+                if let Some(v) = self.table.vehicles.get_mut(&key) {
+                    v.mav_type = Some(h.mavtype as u32);
+                }
+            }
+            MavMessage::ADSB_VEHICLE(m) => match self.table.adsb(m, t) {
+                Update::Applied => {}
+                Update::Older => self.counters.stale_reports += 1,
+                Update::Invalid => self.counters.invalid += 1,
+                Update::Full => self.counters.table_full += 1,
+            },
+            _ => {}
+        }
+    }
+
+    /// A first report from `key`: the same vehicle on a new link (same system id, where the
+    /// old track is predicted) takes its record along; another live vehicle with that system id
+    /// elsewhere is a clash, counted, and both are tracked as the aircraft they are.
+    fn new_vehicle(
+        &mut self,
+        key: VehicleKey,
+        m: &mavlink::dialects::common::GLOBAL_POSITION_INT_DATA,
+        t: Real,
+    ) {
+        let Some(plane) = self.plane else {
+            return;
+        };
+        let Some(report) = crate::tracks::global_position(m, t) else {
+            return;
+        };
+        let here = plane.position(report.at);
+        let stale_s = self.cfg.stale_s;
+        let same: Vec<(VehicleKey, bool)> = self
+            .table
+            .vehicles
+            .iter()
+            .filter(|(k, v)| k.sysid == key.sysid && k.addr != key.addr && v.state.is_some())
+            .map(|(k, v)| {
+                let s = v.state.unwrap_or(report);
+                let (pos, _) = local(&plane, &s, t);
+                (
+                    *k,
+                    (pos - here).length() <= SAME_VEHICLE_M && t - v.last_rx_s <= stale_s,
+                )
+            })
+            .collect();
+        if let Some((old, _)) = same.iter().find(|(_, moved)| *moved) {
+            if let Some(v) = self.table.vehicles.remove(old) {
+                self.table.vehicles.insert(key, v);
+                self.counters.address_moves += 1;
+            }
+        } else if self.table.clashes(key, t, stale_s) {
+            self.counters.sysid_clash += 1;
+        }
+    }
+
+    /// One decision: the picture from the latest states, the library's decision, the
+    /// advisories sent, the log line written.
+    ///
+    /// # Errors
+    /// The log could not be written.
+    pub fn tick(&mut self, t: Real) -> Result<(), ServeError> {
+        let began = Instant::now();
+        self.counters.ticks += 1;
+        self.table.forget(t, FORGET_FACTOR * self.cfg.stale_s);
+        let Some(plane) = self.plane else {
+            return self.finish_tick(t, began, Vec::new(), Vec::new(), Vec::new());
+        };
+        let picked = self.pick(&plane, t);
+        self.max_tracks = self.max_tracks.max(picked.len());
+        let index: HashMap<TrackRef, usize> =
+            picked.iter().enumerate().map(|(i, p)| (p.r, i)).collect();
+        let origin_alt = plane.origin().alt_m;
+        let inputs: Vec<TrackIn> = picked
+            .iter()
+            .map(|p| self.track_in(p, &index, origin_alt))
+            .collect();
+        let decision = self.decider.decide(t, &inputs);
+        let in_alert: std::collections::HashSet<(usize, usize)> =
+            decision.alerts.iter().copied().collect();
+        let mut advisories = Vec::new();
+        for (i, p) in picked.iter().enumerate() {
+            let TrackRef::Vehicle(key) = p.r else {
+                continue;
+            };
+            let out = decision.tracks[i];
+            let Some(v) = self.table.vehicles.get_mut(&key) else {
+                continue;
+            };
+            let before = v.encounter;
+            let mut enc = EncounterState {
+                phase: out.phase,
+                advisory: out.advisory.map(|a| (a, a.intruder.map(|j| picked[j].r))),
+                route_alt_m: before.route_alt_m,
+                reversals: out.reversals,
+            };
+            if out.phase == Phase::Cruise {
+                enc = EncounterState::default();
+            } else if before.phase == Phase::Cruise || before.route_alt_m.is_none() {
+                enc.route_alt_m = Some(p.pos.z + origin_alt);
+            }
+            v.encounter = enc;
+            let Some((a, _)) = enc.advisory else {
+                continue;
+            };
+            let route_alt = enc.route_alt_m.unwrap_or(p.pos.z + origin_alt);
+            let intruder = a.intruder.or_else(|| nearest(&picked, i));
+            let (t_cpa, d_h, d_v) = intruder
+                .map(|j| {
+                    let r = picked[j].pos - p.pos;
+                    let dv = picked[j].vel - p.vel;
+                    let (_, t_cpa) = closest_approach_within(r, dv, self.decider.look_ahead_s());
+                    let at = r + dv * t_cpa;
+                    (t_cpa, horizontal(at).length(), at.z.abs())
+                })
+                .unwrap_or((0.0, 0.0, 0.0));
+            let alerting = intruder.is_some_and(|j| in_alert.contains(&(i.min(j), i.max(j))));
+            let (threat, action, target_alt) = match enc.phase {
+                Phase::Return => (
+                    MavCollisionThreatLevel::MAV_COLLISION_THREAT_LEVEL_NONE,
+                    MavCollisionAction::MAV_COLLISION_ACTION_NONE,
+                    route_alt,
+                ),
+                _ => (
+                    if alerting {
+                        MavCollisionThreatLevel::MAV_COLLISION_THREAT_LEVEL_HIGH
+                    } else {
+                        MavCollisionThreatLevel::MAV_COLLISION_THREAT_LEVEL_LOW
+                    },
+                    MavCollisionAction::MAV_COLLISION_ACTION_ASCEND_OR_DESCEND,
+                    a.target_z + origin_alt,
+                ),
+            };
+            let (src, id) = match intruder.map(|j| picked[j].r) {
+                Some(TrackRef::Adsb(icao)) => (MavCollisionSrc::MAV_COLLISION_SRC_ADSB, icao),
+                Some(TrackRef::Vehicle(k)) => (
+                    MavCollisionSrc::MAV_COLLISION_SRC_MAVLINK_GPS_GLOBAL_INT,
+                    u32::from(k.sysid),
+                ),
+                None => (MavCollisionSrc::MAV_COLLISION_SRC_MAVLINK_GPS_GLOBAL_INT, 0),
+            };
+            let time_boot_ms = (t * 1000.0) as u32;
+            // MAV_FRAME_GLOBAL_INT (5), as the contract says: the newer synonym
+            // MAV_FRAME_GLOBAL (0) is not understood by older autopilots.
+            #[allow(deprecated)]
+            let frame = MavFrame::MAV_FRAME_GLOBAL_INT;
+            let setpoint =
+                MavMessage::SET_POSITION_TARGET_GLOBAL_INT(SET_POSITION_TARGET_GLOBAL_INT_DATA {
+                    time_boot_ms,
+                    lat_int: (p.state.at.lat_deg * 1e7).round() as i32,
+                    lon_int: (p.state.at.lon_deg * 1e7).round() as i32,
+                    alt: target_alt as f32,
+                    vx: 0.0,
+                    vy: 0.0,
+                    vz: (-out.vz_mps) as f32,
+                    afx: 0.0,
+                    afy: 0.0,
+                    afz: 0.0,
+                    yaw: 0.0,
+                    yaw_rate: 0.0,
+                    type_mask: type_mask(),
+                    target_system: key.sysid,
+                    target_component: v.compid,
+                    coordinate_frame: frame,
+                });
+            let collision = MavMessage::COLLISION(COLLISION_DATA {
+                id,
+                time_to_minimum_delta: t_cpa as f32,
+                altitude_minimum_delta: d_v as f32,
+                horizontal_minimum_delta: d_h as f32,
+                src,
+                action,
+                threat_level: threat,
+            });
+            for msg in [setpoint, collision] {
+                let header = MavHeader {
+                    system_id: u32::from(SYSTEM_ID),
+                    component_id: COMPONENT_ID,
+                    sequence: v.tx_seq,
+                };
+                v.tx_seq = v.tx_seq.wrapping_add(1);
+                let bytes = wire::encode(header, v.version, &msg, self.signing.as_ref());
+                self.out.push((key.addr, bytes));
+            }
+            if enc.phase == Phase::Return {
+                self.releases_sent += 1;
+            } else {
+                self.advisories_sent += 1;
+                self.advised.insert(key);
+            }
+            advisories.push(AdvisoryLog {
+                id: track_id(&p.r),
+                sysid: key.sysid,
+                phase: enc.phase,
+                sense: a.sense,
+                target_alt_m: target_alt,
+                vz_down_mps: -out.vz_mps,
+                route_alt_m: route_alt,
+                intruder: intruder.map(|j| track_id(&picked[j].r)),
+                threat: match threat {
+                    MavCollisionThreatLevel::MAV_COLLISION_THREAT_LEVEL_HIGH => "high",
+                    MavCollisionThreatLevel::MAV_COLLISION_THREAT_LEVEL_LOW => "low",
+                    _ => "none",
+                },
+                t_cpa_s: t_cpa,
+                horizontal_cpa_m: d_h,
+                vertical_cpa_m: d_v,
+            });
+        }
+        if t >= self.next_heartbeat_s {
+            self.next_heartbeat_s = t + 1.0;
+            self.heartbeats();
+        }
+        self.flush_out();
+        let alerts = decision
+            .alerts
+            .iter()
+            .map(|&(i, j)| [track_id(&picked[i].r), track_id(&picked[j].r)])
+            .collect();
+        let tracks = picked
+            .iter()
+            .enumerate()
+            .map(|(i, p)| TrackLog {
+                id: track_id(&p.r),
+                kind: match p.r {
+                    TrackRef::Vehicle(_) => "vehicle",
+                    TrackRef::Adsb(_) => "adsb",
+                },
+                lat: p.state.at.lat_deg,
+                lon: p.state.at.lon_deg,
+                alt_m: p.state.at.alt_m,
+                x_m: p.pos.x,
+                y_m: p.pos.y,
+                z_m: p.pos.z,
+                vx_mps: p.vel.x,
+                vy_mps: p.vel.y,
+                vz_mps: p.vel.z,
+                age_s: p.age_s,
+                coasting: p.age_s > COAST_AFTER_S.max(1.0 / self.cfg.rate_hz),
+                phase: decision.tracks[i].phase,
+            })
+            .collect();
+        self.finish_tick(t, began, tracks, alerts, advisories)
+    }
+
+    fn finish_tick(
+        &mut self,
+        t: Real,
+        began: Instant,
+        tracks: Vec<TrackLog>,
+        alerts: Vec<[String; 2]>,
+        advisories: Vec<AdvisoryLog>,
+    ) -> Result<(), ServeError> {
+        let ms = began.elapsed().as_secs_f64() * 1000.0;
+        if self.tick_ms.len() >= TICK_SAMPLES {
+            let n = (self.counters.ticks as usize) % TICK_SAMPLES;
+            self.tick_ms[n] = ms;
+        } else {
+            self.tick_ms.push(ms);
+        }
+        self.tick_max_ms = self.tick_max_ms.max(ms);
+        let Some(file) = self.log.as_mut() else {
+            return Ok(());
+        };
+        let line = TickLog {
+            tick: self.counters.ticks,
+            t_s: t,
+            unix_s: std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs_f64())
+                .unwrap_or(0.0),
+            tick_ms: ms,
+            tracks,
+            alerts,
+            advisories,
+            counters: &self.counters,
+        };
+        let mut text = serde_json::to_string(&line).unwrap_or_else(|_| "{}".to_string());
+        text.push('\n');
+        // One write per line: a line is in the file whole or not at all, and nothing waits in
+        // a buffer when a signal stops the service.
+        file.write_all(text.as_bytes())
+            .map_err(|source| ServeError::Log {
+                path: self.cfg.log.clone().unwrap_or_default(),
+                source,
+            })
+    }
+
+    /// The tracks of this tick: vehicles and ADS-B aircraft heard within `--stale-s`, coasted
+    /// to `t` along their last velocity, in a fixed order (vehicles by address and id, then
+    /// ADS-B by ICAO address) so that a decision does not depend on hash order.
+    fn pick(&self, plane: &TangentPlane, t: Real) -> Vec<Picked> {
+        let stale = self.cfg.stale_s;
+        let mut picked: Vec<Picked> = self
+            .table
+            .vehicles
+            .iter()
+            .filter_map(|(k, v)| v.state.map(|s| (TrackRef::Vehicle(*k), s)))
+            .chain(
+                self.table
+                    .adsb
+                    .iter()
+                    .map(|(icao, a)| (TrackRef::Adsb(*icao), a.state)),
+            )
+            .filter(|(_, s)| t - s.rx_s <= stale)
+            .map(|(r, state)| {
+                let (pos, vel) = local(plane, &state, t);
+                Picked {
+                    r,
+                    state,
+                    pos,
+                    vel,
+                    age_s: (t - state.rx_s).max(0.0),
+                }
+            })
+            .collect();
+        picked.sort_by_key(|p| p.r);
+        picked
+    }
+
+    fn track_in(&self, p: &Picked, index: &HashMap<TrackRef, usize>, origin_alt: Real) -> TrackIn {
+        let cruise = TrackIn {
+            pos: p.pos,
+            vel: p.vel,
+            cooperative: matches!(p.r, TrackRef::Vehicle(_)),
+            phase: Phase::Cruise,
+            advisory: None,
+            route_z: p.pos.z,
+            reversals: 0,
+        };
+        let TrackRef::Vehicle(key) = p.r else {
+            return cruise;
+        };
+        let Some(v) = self.table.vehicles.get(&key) else {
+            return cruise;
+        };
+        let enc = v.encounter;
+        let Some((a, intruder)) = enc.advisory else {
+            return cruise;
+        };
+        TrackIn {
+            phase: enc.phase,
+            advisory: Some(Advisory {
+                intruder: intruder.and_then(|r| index.get(&r).copied()),
+                ..a
+            }),
+            route_z: enc.route_alt_m.map_or(p.pos.z, |alt| alt - origin_alt),
+            reversals: enc.reversals,
+            ..cruise
+        }
+    }
+
+    fn heartbeats(&mut self) {
+        let mut addrs: Vec<(SocketAddr, MavlinkVersion)> = self
+            .table
+            .vehicles
+            .iter()
+            .filter(|(_, v)| self.now() - v.last_rx_s <= self.cfg.stale_s)
+            .map(|(k, v)| (k.addr, v.version))
+            .collect();
+        addrs.sort_by_key(|(a, _)| *a);
+        addrs.dedup_by_key(|(a, _)| *a);
+        let msg = MavMessage::HEARTBEAT(HEARTBEAT_DATA {
+            custom_mode: 0,
+            mavtype: MavType::MAV_TYPE_ONBOARD_CONTROLLER,
+            autopilot: MavAutopilot::MAV_AUTOPILOT_INVALID,
+            base_mode: MavModeFlag::empty(),
+            system_status: MavState::MAV_STATE_ACTIVE,
+            mavlink_version: 3,
+        });
+        for (addr, version) in addrs {
+            let header = MavHeader {
+                system_id: u32::from(SYSTEM_ID),
+                component_id: COMPONENT_ID,
+                sequence: 0,
+            };
+            let bytes = wire::encode(header, version, &msg, self.signing.as_ref());
+            self.out.push((addr, bytes));
+        }
+    }
+
+    fn flush_out(&mut self) {
+        for (addr, bytes) in self.out.drain(..) {
+            match self.socket.send_to(&bytes, addr) {
+                Ok(_) => self.counters.sent += 1,
+                Err(_) => self.counters.socket_errors += 1,
+            }
+        }
+    }
+}
+
+/// The index of the track nearest to track `i`, other than it.
+fn nearest(picked: &[Picked], i: usize) -> Option<usize> {
+    (0..picked.len()).filter(|&j| j != i).min_by(|&a, &b| {
+        let da = (picked[a].pos - picked[i].pos).length();
+        let db = (picked[b].pos - picked[i].pos).length();
+        da.total_cmp(&db)
+    })
+}
+
+/// Position and velocity of `s` in the local frame at time `t`: the report's position in the
+/// tangent plane, coasted along its velocity for the time since it arrived.
+fn local(plane: &TangentPlane, s: &GeoState, t: Real) -> (Vec3, Vec3) {
+    let pos = plane.position(s.at);
+    let vel = plane.velocity(s.at, Vec3::new(s.vel_enu[0], s.vel_enu[1], s.vel_enu[2]));
+    let age = (t - s.rx_s).max(0.0);
+    (pos + vel * age, vel)
+}
+
+/// CPU time of the process so far (s).
+#[cfg(unix)]
+fn cpu_seconds() -> Real {
+    let ts = rustix::time::clock_gettime(rustix::time::ClockId::ProcessCPUTime);
+    ts.tv_sec as Real + ts.tv_nsec as Real * 1e-9
+}
+
+/// CPU time of the process: not measured off Unix.
+#[cfg(not(unix))]
+fn cpu_seconds() -> Real {
+    0.0
+}
