@@ -147,13 +147,14 @@ impl std::fmt::Display for Summary {
         let c = &self.counters;
         writeln!(
             f,
-            "cacn serve: {} ticks at {} Hz in {:.1} s; tick p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms; CPU {:.2} s",
+            "cacn serve: {} ticks at {} Hz in {:.1} s; tick p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms; longest interval {:.1} ms; CPU {:.2} s",
             c.ticks,
             self.rate_hz,
             self.run_s,
             self.tick_p50_ms,
             self.tick_p99_ms,
             self.tick_max_ms,
+            self.tick_interval_max_ms,
             self.cpu_s
         )?;
         writeln!(
