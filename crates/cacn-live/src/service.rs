@@ -55,6 +55,9 @@ const SAME_VEHICLE_M: Real = 10.0;
 /// A track with no report for this long (or one tick, if longer) is coasting: flown on along
 /// its last velocity (s).
 const COAST_AFTER_S: Real = 1.0;
+/// A release (the route level as target, `COLLISION` with action NONE) is sent at least this
+/// many ticks, and for at least a second, even when the vehicle is back on its route level.
+const MIN_RELEASES: u32 = 3;
 /// Tracks silent this many times `--stale-s` are forgotten (their encounter state with them).
 const FORGET_FACTOR: Real = 20.0;
 /// Tick durations kept for the percentiles of the summary.
@@ -620,6 +623,7 @@ impl Service {
         let in_alert: std::collections::HashSet<(usize, usize)> =
             decision.alerts.iter().copied().collect();
         let mut advisories = Vec::new();
+        let min_releases = (self.cfg.rate_hz.ceil() as u32).max(MIN_RELEASES);
         for (i, p) in picked.iter().enumerate() {
             let TrackRef::Vehicle(key) = p.r else {
                 continue;
@@ -634,11 +638,32 @@ impl Service {
                 advisory: out.advisory.map(|a| (a, a.intruder.map(|j| picked[j].r))),
                 route_alt_m: before.route_alt_m,
                 reversals: out.reversals,
+                releases: 0,
             };
             if out.phase == Phase::Cruise {
-                enc = EncounterState::default();
+                enc = if before.phase != Phase::Cruise && before.releases < min_releases {
+                    // Back on the route (or released there): the release is still sent for a
+                    // few ticks, so that a lost one is repaired too.
+                    EncounterState {
+                        phase: Phase::Return,
+                        advisory: before.advisory.map(|(a, r)| {
+                            let intruder = r.and_then(|r| index.get(&r).copied());
+                            (Advisory { intruder, ..a }, r)
+                        }),
+                        ..before
+                    }
+                } else {
+                    EncounterState::default()
+                };
             } else if before.phase == Phase::Cruise || before.route_alt_m.is_none() {
                 enc.route_alt_m = Some(p.pos.z + origin_alt);
+            }
+            if enc.phase == Phase::Return {
+                enc.releases = if before.phase == Phase::Return {
+                    before.releases + 1
+                } else {
+                    1
+                };
             }
             v.encounter = enc;
             let Some((a, _)) = enc.advisory else {

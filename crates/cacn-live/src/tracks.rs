@@ -45,6 +45,8 @@ pub struct EncounterState {
     pub route_alt_m: Option<Real>,
     /// Sense reversals of the encounter.
     pub reversals: u32,
+    /// Release messages sent so far (while returning).
+    pub releases: u32,
 }
 
 impl Default for EncounterState {
@@ -54,6 +56,7 @@ impl Default for EncounterState {
             advisory: None,
             route_alt_m: None,
             reversals: 0,
+            releases: 0,
         }
     }
 }
