@@ -63,9 +63,9 @@ class Serve:
         line = self.proc.stderr.readline()
         assert "listening on" in line, line
 
-    def stop(self):
-        """SIGINT, then the summary it prints, parsed."""
-        self.proc.send_signal(signal.SIGINT)
+    def stop(self, sig=signal.SIGINT):
+        """SIGINT (or `sig`), then the summary it prints, parsed."""
+        self.proc.send_signal(sig)
         out, err = self.proc.communicate(timeout=20)
         assert self.proc.returncode == 0, (self.proc.returncode, err)
         return summary(out)
@@ -278,7 +278,8 @@ def test_a_vehicle_going_silent_coasts_leaves_and_rejoins(tmp_path):
     f = fleet(srv.port, scenario, "--speed-mps", "20", "--duration", "50",
               "--silent", "2:3:7")
     r = result(f)
-    s = srv.stop()
+    s = srv.stop(signal.SIGTERM)
+    # Stopped by SIGTERM: one whole line per tick.
     lines = [json.loads(x) for x in log.read_text().splitlines()]
     assert len(lines) == s["ticks"]
     states = []
