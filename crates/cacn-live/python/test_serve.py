@@ -139,6 +139,10 @@ def test_head_on_crossing_and_circle_of_8_without_and_with_10_percent_loss(tmp_p
         r = result(f)
         s = srv.stop()
         label = f"{name} loss {loss}: {r} {s['text']}"
+        keys = ("losses", "min_separation_m", "advised", "released", "max_advisory_gap_s",
+                "max_delivered_gap_s", "setpoints", "setpoints_dropped")
+        print(json.dumps({"encounter": name, "loss": loss, **{k: r[k] for k in keys},
+                          "tick_p99_ms": s["p99_ms"], "interval_ms": s["interval_ms"]}))
         assert r["losses"] == 0, label
         assert r["advised"] >= 1, label
         assert r["bad"] == [], label
