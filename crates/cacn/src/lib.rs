@@ -2,7 +2,7 @@
 //!
 //! An implementation of the CACN method (Algorithm 1 of the paper, DOI 10.3390/app9193943):
 //! TCAS-like traffic alerts ([`detect`]), the threat network of the airspace ([`network`]), the
-//! choice of one key UAV per collision space ([`select`]), its sense and manoeuvre and the
+//! choice of one key UAV per collision space ([`resolve::cn::select`]), its sense and manoeuvre and the
 //! residual threat ([`resolve::cn`]), beside the baselines ([`resolve`]).
 //! `docs/spec.md` settles what the paper leaves ambiguous; the paper's equation numbers mark
 //! where each formula is implemented.
@@ -62,7 +62,6 @@ pub mod replay;
 pub mod resolve;
 pub mod run_folder;
 pub mod scenario;
-pub mod select;
 pub mod spatial;
 
 pub use params::Params;

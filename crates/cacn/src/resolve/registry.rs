@@ -5,7 +5,7 @@ use super::{
     CnResolver, Mvp3dResolver, MvpResolver, NoResolution, OrcaResolver, Resolver, SenseChoice,
     TcasResolver,
 };
-use crate::select::KeyNodeMethod;
+use crate::resolve::cn::select::KeyNodeMethod;
 
 /// A method: its name, what it is, and how to build it from a seed.
 #[derive(Clone, Copy)]

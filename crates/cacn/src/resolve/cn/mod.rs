@@ -3,10 +3,11 @@
 //!
 //! In this folder: the loop ([`CnResolver`]), the sense objective of eq. 15-18 ([`sense`]),
 //! the manoeuvre of eq. 19 ([`maneuver`]) and the residual threat factor of eq. 20-21
-//! ([`rtf`]). The key-node methods of eq. 12-14 are [`crate::select`]'s.
+//! ([`rtf`]). The key-node methods of eq. 12-14 are in [`select`].
 
 pub mod maneuver;
 pub mod rtf;
+pub mod select;
 pub mod sense;
 
 pub use rtf::residual_threat;
@@ -23,7 +24,7 @@ use crate::math::Real;
 use crate::params::{CollisionSpaceRule, LoopRule, SenseRule};
 use crate::picture::Sense;
 use crate::picture::{Mode, VerticalCommand};
-use crate::select::{KeyNodeCache, KeyNodeMethod, select_key_node_cached};
+use self::select::{KeyNodeCache, KeyNodeMethod, select_key_node_cached};
 
 /// How the key UAV's sense is decided once its options are scored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

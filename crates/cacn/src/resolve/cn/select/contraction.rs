@@ -5,7 +5,7 @@
 //! ∂[G] = 1/(n·l(G)), with l the mean hop distance (a single node has ∂ = 1), and the
 //! importance of u_i is IM(u_i) = 1 − ∂[G]/∂[G*u_i] = 1 − (n − k_i)·l(G*u_i) / (n·l(G)).
 
-use super::super::network::Graph;
+use crate::network::Graph;
 use crate::math::Real;
 
 /// Hop distances of a connected graph as one flat row-major matrix, with what the update rule
@@ -236,7 +236,7 @@ fn mean_distance(sum: u64, n: usize) -> Real {
 /// # Examples
 /// ```
 /// use cacn::network::Graph;
-/// use cacn::select::contraction_importance;
+/// use cacn::resolve::cn::select::contraction_importance;
 /// // A star: contracting the hub collapses the whole graph.
 /// let g = Graph::from_edges(4, &[(0, 1, 1.0), (0, 2, 1.0), (0, 3, 1.0)]);
 /// let im = contraction_importance(&g);
