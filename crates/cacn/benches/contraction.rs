@@ -3,7 +3,9 @@
 //! ones, and weighted degree for scale.
 
 use cacn::network::Graph;
-use cacn::resolve::cn::select::{contraction_importance, contraction_importance_bruteforce, strengths};
+use cacn::resolve::cn::select::{
+    contraction_importance, contraction_importance_bruteforce, strengths,
+};
 use divan::black_box;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -16,6 +16,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use self::maneuver::Surroundings;
+use self::select::{KeyNodeCache, KeyNodeMethod, select_key_node_cached};
 use self::sense::{SpaceView, select_sense_with};
 use super::common::urgency;
 use super::{Decide, Resolver};
@@ -24,7 +25,6 @@ use crate::math::Real;
 use crate::params::{CollisionSpaceRule, LoopRule, SenseRule};
 use crate::picture::Sense;
 use crate::picture::{Mode, VerticalCommand};
-use self::select::{KeyNodeCache, KeyNodeMethod, select_key_node_cached};
 
 /// How the key UAV's sense is decided once its options are scored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

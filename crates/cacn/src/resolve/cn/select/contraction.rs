@@ -5,8 +5,8 @@
 //! ∂[G] = 1/(n·l(G)), with l the mean hop distance (a single node has ∂ = 1), and the
 //! importance of u_i is IM(u_i) = 1 − ∂[G]/∂[G*u_i] = 1 − (n − k_i)·l(G*u_i) / (n·l(G)).
 
-use crate::network::Graph;
 use crate::math::Real;
+use crate::network::Graph;
 
 /// Hop distances of a connected graph as one flat row-major matrix, with what the update rule
 /// needs of them: computed once per collision space, then every node's contraction costs
