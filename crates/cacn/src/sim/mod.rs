@@ -3,7 +3,6 @@
 //! resolution loop of Algorithm 1 over time with its record.
 
 mod fleet;
-mod observe;
 mod plant;
 mod record;
 mod run;
@@ -11,9 +10,8 @@ mod sensor;
 mod simulation;
 
 pub use fleet::{DuplicateId, Fleet, Uav};
-pub use observe::{Observer, Phase, StepView};
 pub use plant::{Plant, StillAir};
 pub use record::{EdgeSpan, NetworkSnapshot, RunResult, TrajectoryRow};
 pub use run::{Recorder, run};
 pub use sensor::{PerfectSensor, Sensor};
-pub use simulation::{Simulation, Step};
+pub use simulation::{Observer, Phase, Simulation, Step, StepView};

@@ -7,9 +7,8 @@ use std::time::Instant;
 use rustc_hash::FxHashMap;
 
 use super::fleet::Uav;
-use super::observe::{Observer, Phase, StepView};
 use super::record::{EdgeSpan, NetworkSnapshot, RunResult, TrajectoryRow};
-use super::simulation::Simulation;
+use super::simulation::{Observer, Phase, Simulation, StepView};
 use crate::detect::AlertThresholds;
 use crate::math::Real;
 use crate::metrics::{SeparationReport, Summary};
