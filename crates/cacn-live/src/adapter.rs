@@ -230,20 +230,10 @@ fn flight_of(tr: &TrackIn, params: &Params) -> Flight {
     }
     flight.reversals = tr.reversals;
     if let Some(a) = tr.advisory {
-        let mode = match tr.phase {
-            Phase::Cruise => Mode::Cruise,
-            Phase::Avoid => Mode::Avoid,
-            Phase::Return => Mode::Return,
-        };
+        let mode = Mode::from(tr.phase);
         if mode != Mode::Cruise {
             flight.mode = mode;
-            flight.command = Some(VerticalCommand {
-                sense: a.sense,
-                target_z: a.target_z,
-                rate_mps: a.rate_mps,
-                intruder: a.intruder,
-                issued_at: a.issued_at,
-            });
+            flight.command = Some(a.into());
             flight.plan_step(params);
         }
     }
@@ -268,29 +258,63 @@ fn track_out(flight: &Flight, tr: &TrackIn, params: &Params) -> TrackOut {
         flight.mode = Mode::Cruise;
         flight.command = None;
     }
-    let phase = match flight.mode {
-        Mode::Avoid => Phase::Avoid,
-        Mode::Return => Phase::Return,
-        Mode::Cruise | Mode::Arrived => Phase::Cruise,
-    };
+    let phase = Phase::from(flight.mode);
     TrackOut {
         phase,
         advisory: (phase != Phase::Cruise)
             .then_some(flight.command)
             .flatten()
-            .map(advisory_of),
+            .map(Advisory::from),
         vz_mps: flight.velocity().z,
         reversals: flight.reversals,
     }
 }
 
-fn advisory_of(c: VerticalCommand) -> Advisory {
-    Advisory {
-        sense: c.sense,
-        target_z: c.target_z,
-        rate_mps: c.rate_mps,
-        intruder: c.intruder,
-        issued_at: c.issued_at,
+/// A track's phase is the library's mode under the service's name; an arrived UAV (which a
+/// live vehicle never is) cruises.
+impl From<Mode> for Phase {
+    fn from(mode: Mode) -> Self {
+        match mode {
+            Mode::Avoid => Phase::Avoid,
+            Mode::Return => Phase::Return,
+            Mode::Cruise | Mode::Arrived => Phase::Cruise,
+        }
+    }
+}
+
+impl From<Phase> for Mode {
+    fn from(phase: Phase) -> Self {
+        match phase {
+            Phase::Cruise => Mode::Cruise,
+            Phase::Avoid => Mode::Avoid,
+            Phase::Return => Mode::Return,
+        }
+    }
+}
+
+/// The advisory is the library's vertical command, field for field: the service keeps it
+/// between ticks and hands it back.
+impl From<VerticalCommand> for Advisory {
+    fn from(c: VerticalCommand) -> Self {
+        Advisory {
+            sense: c.sense,
+            target_z: c.target_z,
+            rate_mps: c.rate_mps,
+            intruder: c.intruder,
+            issued_at: c.issued_at,
+        }
+    }
+}
+
+impl From<Advisory> for VerticalCommand {
+    fn from(a: Advisory) -> Self {
+        VerticalCommand {
+            sense: a.sense,
+            target_z: a.target_z,
+            rate_mps: a.rate_mps,
+            intruder: a.intruder,
+            issued_at: a.issued_at,
+        }
     }
 }
 

@@ -51,8 +51,21 @@ impl Flight {
         let pitch =
             d.z.atan2(horizontal(d).length())
                 .clamp(-params.pitch_max_rad, params.pitch_max_rad);
+        Self::cruising(start, speed, heading, pitch, start, goal)
+    }
+
+    /// A flight in cruise at `pos` with this speed and attitude, on the route `start` to
+    /// `goal`: what every constructor ends in.
+    fn cruising(
+        pos: Vec3,
+        speed: Real,
+        heading: Real,
+        pitch: Real,
+        start: Vec3,
+        goal: Vec3,
+    ) -> Self {
         Self {
-            pos: start,
+            pos,
             speed,
             heading,
             pitch,
@@ -291,19 +304,7 @@ impl Flight {
         } else {
             0.0
         };
-        Self {
-            pos,
-            speed,
-            heading,
-            pitch,
-            pitch_flown: pitch,
-            track_override: None,
-            start,
-            goal,
-            mode: Mode::Cruise,
-            command: None,
-            reversals: 0,
-        }
+        Self::cruising(pos, speed, heading, pitch, start, goal)
     }
 
     /// Puts the flight on `cmd` and re-plans its step, unless `cmd` is the command in force.
