@@ -237,6 +237,7 @@ pub fn batch<'py>(
                 run,
                 seed: scenario.params.seed,
                 method: name.clone(),
+                point: 0,
                 cells: metric_cells(&summary),
             });
         }

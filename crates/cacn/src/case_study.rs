@@ -30,11 +30,13 @@ pub fn case_study() -> Scenario {
         start: Vec3::from_array(start),
         goal: Vec3::from_array(goal),
         speed_mps: None,
+        cooperative: true,
     };
     Scenario {
         name: Some("case-study".to_string()),
         origin: None,
         params: Params::default(),
+        disturbance: Default::default(),
         uavs: vec![
             uav("UAV1", [876.27, 6123.72, 695.67], [2431.9, 4568.09, 695.67]),
             uav("UAV2", [-300.0, 4200.0, 700.0], [1700.0, 4200.0, 700.0]),

@@ -621,18 +621,21 @@ mod tests {
             name: Some("head-on".into()),
             origin: None,
             params: Params::default(),
+            disturbance: Default::default(),
             uavs: vec![
                 UavSpec {
                     id: "A".into(),
                     start: Vec3::new(0.0, 0.0, 100.0),
                     goal: Vec3::new(2000.0, 0.0, 100.0),
                     speed_mps: None,
+                    cooperative: true,
                 },
                 UavSpec {
                     id: "B".into(),
                     start: Vec3::new(2000.0, 0.0, 100.0),
                     goal: Vec3::new(0.0, 0.0, 100.0),
                     speed_mps: None,
+                    cooperative: true,
                 },
             ],
         }

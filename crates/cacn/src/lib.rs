@@ -28,8 +28,8 @@
 //! // Two UAVs head-on at 100 m, 2 km apart.
 //! let scenario = Scenario {
 //!     uavs: vec![
-//!         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None },
-//!         UavSpec { id: "B".into(), start: Vec3::new(2000.0, 0.0, 100.0), goal: Vec3::new(0.0, 0.0, 100.0), speed_mps: None },
+//!         UavSpec::new("A", Vec3::new(0.0, 0.0, 100.0), Vec3::new(2000.0, 0.0, 100.0)),
+//!         UavSpec::new("B", Vec3::new(2000.0, 0.0, 100.0), Vec3::new(0.0, 0.0, 100.0)),
 //!     ],
 //!     ..Scenario::default()
 //! };
@@ -47,6 +47,7 @@ pub mod bench;
 pub mod case_study;
 pub mod detect;
 pub mod detect_table;
+pub mod disturbance;
 pub mod experiment;
 pub mod formats;
 pub mod generate;

@@ -59,6 +59,16 @@ pub fn read_run_folder(dir: &Path) -> Result<RunResult, ReadError> {
             .map_err(|e| err(&summary_path, 0, format!("params: {e}")))?,
         None => Params::default(),
     };
+    let disturbance = match value.get("disturbance") {
+        Some(d) => serde_json::from_value(d.clone())
+            .map_err(|e| err(&summary_path, 0, format!("disturbance: {e}")))?,
+        None => crate::disturbance::Disturbance::default(),
+    };
+    let non_cooperative: Vec<String> = match value.get("non_cooperative") {
+        Some(d) => serde_json::from_value(d.clone())
+            .map_err(|e| err(&summary_path, 0, format!("non_cooperative: {e}")))?,
+        None => Vec::new(),
+    };
 
     let traj = dir.join("trajectories.csv");
     let (ids, rows) = read_trajectories(&traj)?;
@@ -102,6 +112,8 @@ pub fn read_run_folder(dir: &Path) -> Result<RunResult, ReadError> {
         method: summary.method.clone(),
         ids,
         params,
+        disturbance,
+        non_cooperative,
         starts,
         goals,
         rows,

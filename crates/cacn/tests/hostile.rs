@@ -13,6 +13,7 @@ fn uav(id: &str, start: [f64; 3], goal: [f64; 3]) -> UavSpec {
         start: Vec3::from_array(start),
         goal: Vec3::from_array(goal),
         speed_mps: None,
+        cooperative: true,
     }
 }
 
@@ -22,6 +23,7 @@ fn close_pair() -> Scenario {
         name: Some("close pair".into()),
         origin: None,
         params: Default::default(),
+        disturbance: Default::default(),
         uavs: vec![
             uav("A", [0.0, 0.0, 100.0], [60.0, 0.0, 100.0]),
             uav("B", [30.0, 0.0, 100.0], [-30.0, 0.0, 100.0]),
@@ -235,6 +237,7 @@ fn close_start_pairs_of_50000_uavs_at_one_start_are_bounded() {
         name: None,
         origin: None,
         params: Default::default(),
+        disturbance: Default::default(),
         uavs: (0..n)
             .map(|i| uav(&format!("U{i}"), [0.0, 0.0, 100.0], [1000.0, 0.0, 100.0]))
             .collect(),
@@ -266,6 +269,7 @@ fn close_start_pair_count_is_exact_when_no_cell_is_crowded() {
             name: None,
             origin: None,
             params: Default::default(),
+            disturbance: Default::default(),
             uavs,
         };
         let problems = s.validate();
@@ -292,6 +296,7 @@ fn uav_count_is_bounded() {
         name: None,
         origin: None,
         params: Default::default(),
+        disturbance: Default::default(),
         uavs: vec![uav("A", [0.0, 0.0, 100.0], [1.0, 0.0, 100.0]); MAX_UAVS + 1],
     };
     let problems = s.validate();
@@ -399,6 +404,7 @@ fn detect_table_of_a_scenario_is_bounded_up_front() {
         name: None,
         origin: None,
         params: Default::default(),
+        disturbance: Default::default(),
         uavs: (0..n)
             .map(|i| {
                 let x = i as f64 * 100.0;

@@ -136,6 +136,11 @@ pub struct RunArgs {
     /// Output folder (default: cacn-out/batch); created.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Sweep a disturbance key over values, KEY=V1,V2,… (repeatable: the batch flies every
+    /// combination, every method on the same scenarios and disturbance draws); the keys of a
+    /// scenario's `[disturbance]` table, `wind_mps` as a wind from the west of that speed.
+    #[arg(long, value_name = "KEY=V1,V2,...")]
+    pub sweep: Vec<cacn::experiment::Sweep>,
     /// Rules of the CN resolver (for every method; `METHOD:paper` in --methods runs a method
     /// under the paper preset beside them).
     #[command(flatten)]
@@ -252,6 +257,7 @@ impl RunArgs {
             methods: self.methods.iter().map(|m| m.trim().to_string()).collect(),
             seed: self.seed,
             shard: self.shard()?,
+            sweep: self.sweep.clone(),
             ..BatchSpec::default()
         };
         spec.validate().map_err(CliError::input)?;

@@ -22,6 +22,10 @@ pub const AGGREGATED: [&str; 6] = [
     "rtf_mean",
 ];
 
+/// The metrics of the robustness curves: their moments per (sweep combination, method) over
+/// every run of every size.
+pub const CURVE_METRICS: [&str; 3] = ["los_events", "min_separation_m", "extra_time_s"];
+
 /// The statistics of one metric.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MetricStats {
@@ -38,6 +42,10 @@ pub struct Aggregate {
     pub size: usize,
     /// Method.
     pub method: String,
+    /// The sweep combination (0 without a sweep) and its values, one per swept key.
+    pub point: usize,
+    /// `(key, value)` of each swept key at [`Self::point`]; empty without a sweep.
+    pub sweep: Vec<(String, f64)>,
     /// Runs.
     pub runs: usize,
     /// Statistics of [`AGGREGATED`], in that order.
@@ -79,6 +87,11 @@ impl Aggregate {
         (self.size, &self.method)
     }
 
+    /// (size, sweep combination, method).
+    pub fn key_at(&self) -> (usize, usize, &str) {
+        (self.size, self.point, &self.method)
+    }
+
     /// The statistics of metric `name` of [`AGGREGATED`].
     pub fn metric(&self, name: &str) -> Option<&Moments> {
         self.metrics
@@ -95,6 +108,10 @@ pub struct TimingAggregate {
     pub size: usize,
     /// Method.
     pub method: String,
+    /// The sweep combination (0 without a sweep).
+    pub point: usize,
+    /// `(key, value)` of each swept key at [`Self::point`].
+    pub sweep: Vec<(String, f64)>,
     /// compute_s over the runs.
     pub compute: Moments,
     /// Largest compute_s of a run.
@@ -110,6 +127,11 @@ impl TimingAggregate {
     pub fn key(&self) -> (usize, &str) {
         (self.size, &self.method)
     }
+
+    /// (size, sweep combination, method).
+    pub fn key_at(&self) -> (usize, usize, &str) {
+        (self.size, self.point, &self.method)
+    }
 }
 
 /// The paired difference of one metric between two methods on the same scenarios of a size.
@@ -117,6 +139,8 @@ impl TimingAggregate {
 pub struct PairedDifference {
     /// UAV count.
     pub size: usize,
+    /// `(key, value)` of each swept key of the combination compared at; empty without a sweep.
+    pub sweep: Vec<(String, f64)>,
     /// The metric (a column of `results.csv`).
     pub metric: String,
     /// The method.
@@ -152,6 +176,8 @@ pub(crate) struct RowRef<'a> {
     pub size: usize,
     pub run: usize,
     pub method: &'a str,
+    /// The sweep combination (0 without a sweep).
+    pub point: usize,
     pub cells: Cells<'a>,
 }
 
@@ -184,6 +210,7 @@ impl RowSource for BatchResults {
                 size: r.size,
                 run: r.run,
                 method: &r.method,
+                point: r.point,
                 cells: Cells::Strings(&r.cells),
             })?;
         }
@@ -312,6 +339,8 @@ struct Comparison {
     slot: usize,
     method: usize,
     reference: usize,
+    /// The sweep combination both methods flew.
+    point: usize,
     /// One accumulator per size.
     sizes: Vec<MomentsAccumulator>,
 }
@@ -322,27 +351,39 @@ struct Comparison {
 /// `contraction` against `degree` (Table 3 and the density claims). RTF differences are over
 /// the runs where both methods selected a key node.
 fn comparisons(spec: &BatchSpec) -> Vec<Comparison> {
-    let new = |slot, method, reference| Comparison {
-        slot,
-        method,
-        reference,
-        sizes: vec![MomentsAccumulator::default(); spec.sizes.len()],
-    };
     let mut out = Vec::new();
-    if !spec.methods.is_empty() {
-        for slot in [0, 1, 2] {
-            for m in 1..spec.methods.len() {
-                out.push(new(slot, m, 0));
+    for point in 0..spec.points() {
+        let new = |slot, method, reference| Comparison {
+            slot,
+            method,
+            reference,
+            point,
+            sizes: vec![MomentsAccumulator::default(); spec.sizes.len()],
+        };
+        if !spec.methods.is_empty() {
+            for slot in [0, 1, 2] {
+                for m in 1..spec.methods.len() {
+                    out.push(new(slot, m, 0));
+                }
+            }
+        }
+        let pos = |m: &str| spec.methods.iter().position(|x| x == m);
+        if let (Some(c), Some(d)) = (pos("contraction"), pos("degree")) {
+            for slot in [0, 3, 1] {
+                out.push(new(slot, c, d));
             }
         }
     }
-    let pos = |m: &str| spec.methods.iter().position(|x| x == m);
-    if let (Some(c), Some(d)) = (pos("contraction"), pos("degree")) {
-        for slot in [0, 3, 1] {
-            out.push(new(slot, c, d));
-        }
-    }
     out
+}
+
+/// `(key, value)` of each swept key at combination `p`.
+fn sweep_of(spec: &BatchSpec, p: usize) -> Vec<(String, f64)> {
+    spec.sweep
+        .iter()
+        .map(|s| s.key.clone())
+        .zip(super::sweep::values_at(&spec.sweep, p))
+        .collect()
 }
 
 /// The statistics of a batch, accumulated over two passes of its rows.
@@ -355,12 +396,14 @@ struct Accumulator<'s> {
     /// The scenario being read (size position, run) and the paired metrics of each method.
     scenario: Option<(usize, usize)>,
     values: Vec<Option<[Option<f64>; 4]>>,
+    /// [`CURVE_METRICS`] per variant (sweep combination, method), over every size.
+    curves: Vec<[MomentsAccumulator; CURVE_METRICS.len()]>,
     second: bool,
 }
 
 impl<'s> Accumulator<'s> {
     fn new(spec: &'s BatchSpec, columns: &'s [String]) -> Result<Self, ExperimentError> {
-        let groups = (0..spec.sizes.len() * spec.methods.len())
+        let groups = (0..spec.sizes.len() * spec.variants() as usize)
             .map(|g| Group {
                 runs: 0,
                 metrics: Default::default(),
@@ -382,7 +425,8 @@ impl<'s> Accumulator<'s> {
             groups,
             comparisons: comparisons(spec),
             scenario: None,
-            values: vec![None; spec.methods.len()],
+            values: vec![None; spec.variants() as usize],
+            curves: vec![Default::default(); spec.variants() as usize],
             second: false,
         })
     }
@@ -416,7 +460,22 @@ impl<'s> Accumulator<'s> {
         let (columns, need) = (self.columns, &self.need);
         let num = |c: usize| number(&row, columns, c);
         let selections = num(need.selections)?;
-        let group = &mut self.groups[s * self.spec.methods.len() + m];
+        // Groups and paired values by variant: sweep combination, then method.
+        let m = row.point * self.spec.methods.len() + m;
+        let group = &mut self.groups[s * self.spec.variants() as usize + m];
+        let curve = &mut self.curves[m];
+        for (acc, c) in curve
+            .iter_mut()
+            .zip([need.los, need.min_sep, need.extra_time])
+        {
+            if let Some(v) = num(c)? {
+                if self.second {
+                    acc.second(v);
+                } else {
+                    acc.first(v);
+                }
+            }
+        }
         for (k, name) in AGGREGATED.iter().enumerate() {
             if *name == "rtf_mean" && selections.unwrap_or(0.0) == 0.0 {
                 continue;
@@ -469,8 +528,10 @@ impl<'s> Accumulator<'s> {
         let Some((s, _)) = self.scenario.take() else {
             return;
         };
+        let n_methods = self.spec.methods.len();
         for c in &mut self.comparisons {
-            let pair = self.values[c.method].zip(self.values[c.reference]);
+            let at = |m: usize| c.point * n_methods + m;
+            let pair = self.values[at(c.method)].zip(self.values[at(c.reference)]);
             if let Some((a, b)) = pair
                 && let (Some(a), Some(b)) = (a[c.slot], b[c.slot])
             {
@@ -497,6 +558,9 @@ impl<'s> Accumulator<'s> {
                 .iter_mut()
                 .for_each(MomentsAccumulator::start_second);
         }
+        for c in &mut self.curves {
+            c.iter_mut().for_each(MomentsAccumulator::start_second);
+        }
     }
 }
 
@@ -510,6 +574,9 @@ pub(crate) struct Analysis {
     /// extra_time_s per (size, method), sizes then methods: every value up to
     /// [`BOX_SAMPLE`], a uniform sample of that many above.
     pub boxes: Vec<Vec<f64>>,
+    /// [`CURVE_METRICS`] per (sweep combination, method), combinations then methods, over
+    /// every run of every size.
+    pub curves: Vec<[Moments; CURVE_METRICS.len()]>,
 }
 
 /// The statistics of every (size, method) of `spec` from `rows`, read twice.
@@ -528,15 +595,17 @@ pub(crate) fn analyse(spec: &BatchSpec, rows: &dyn RowSource) -> Result<Analysis
     acc.end_scenario();
 
     let n_methods = spec.methods.len();
+    let n_variants = spec.variants() as usize;
     let mut summary = Vec::with_capacity(acc.groups.len());
     let mut boxes = Vec::with_capacity(acc.groups.len());
     for (g, group) in acc.groups.into_iter().enumerate() {
-        let s = g / n_methods;
+        // `none` of the same size and sweep combination.
+        let point_start = g - g % n_variants + (g % n_variants) / n_methods * n_methods;
         let none = spec
             .methods
             .iter()
             .position(|x| x == "none")
-            .map(|n| s * n_methods + n);
+            .map(|n| point_start + n);
         summary.push((g, none, group));
     }
     // DEP needs the conflicts of `none` on the same size; every method flew every scenario.
@@ -548,13 +617,16 @@ pub(crate) fn analyse(spec: &BatchSpec, rows: &dyn RowSource) -> Result<Analysis
         .into_iter()
         .zip(none_conflicts)
         .map(|((g, _, group), none)| {
-            let (s, m) = (g / n_methods, g % n_methods);
+            let (s, v) = (g / n_variants, g % n_variants);
+            let (point, m) = (v / n_methods, v % n_methods);
             let conflicts_sum = group.conflicts.round() as u64;
             let los_sum = group.los.round() as u64;
             boxes.push(group.sample.values);
             Aggregate {
                 size: spec.sizes[s],
                 method: spec.methods[m].clone(),
+                point,
+                sweep: sweep_of(spec, point),
                 runs: group.runs,
                 metrics: AGGREGATED
                     .iter()
@@ -588,6 +660,7 @@ pub(crate) fn analyse(spec: &BatchSpec, rows: &dyn RowSource) -> Result<Analysis
         for (s, diff) in c.sizes.iter().enumerate() {
             paired.push(PairedDifference {
                 size: spec.sizes[s],
+                sweep: sweep_of(spec, c.point),
                 metric: PAIRED_METRICS[c.slot].to_string(),
                 method: spec.methods[c.method].clone(),
                 reference: spec.methods[c.reference].clone(),
@@ -596,11 +669,17 @@ pub(crate) fn analyse(spec: &BatchSpec, rows: &dyn RowSource) -> Result<Analysis
         }
     }
     let timing = analyse_timing(spec, rows)?;
+    let curves = acc
+        .curves
+        .iter()
+        .map(|c| [c[0].moments(), c[1].moments(), c[2].moments()])
+        .collect();
     Ok(Analysis {
         summary,
         paired,
         timing,
         boxes,
+        curves,
     })
 }
 
@@ -619,26 +698,29 @@ fn analyse_timing(
     rows: &dyn RowSource,
 ) -> Result<Vec<TimingAggregate>, ExperimentError> {
     let n_methods = spec.methods.len();
+    let n_variants = spec.variants() as usize;
     let mut groups = vec![
         TimingGroup {
             detect: -0.0,
             resolve: -0.0,
             ..TimingGroup::default()
         };
-        spec.sizes.len() * n_methods
+        spec.sizes.len() * n_variants
     ];
     let position = |r: &TimingRow| -> Result<usize, ExperimentError> {
         let s = spec.sizes.iter().position(|&x| x == r.size);
         let m = spec.methods.iter().position(|x| *x == r.method);
-        s.zip(m).map(|(s, m)| s * n_methods + m).ok_or_else(|| {
-            ExperimentError::input(
-                None,
-                format!(
-                    "timing.csv: size {} method {} is not of the batch",
-                    r.size, r.method
-                ),
-            )
-        })
+        s.zip(m)
+            .map(|(s, m)| s * n_variants + r.point * n_methods + m)
+            .ok_or_else(|| {
+                ExperimentError::input(
+                    None,
+                    format!(
+                        "timing.csv: size {} method {} is not of the batch",
+                        r.size, r.method
+                    ),
+                )
+            })
     };
     rows.each_timing(&mut |r| {
         let g = &mut groups[position(r)?];
@@ -658,8 +740,10 @@ fn analyse_timing(
         .into_iter()
         .enumerate()
         .map(|(g, t)| TimingAggregate {
-            size: spec.sizes[g / n_methods],
+            size: spec.sizes[g / n_variants],
             method: spec.methods[g % n_methods].clone(),
+            point: (g % n_variants) / n_methods,
+            sweep: sweep_of(spec, (g % n_variants) / n_methods),
             compute: t.compute.moments(),
             compute_max: t.max,
             detect_mean: (t.n > 0).then(|| t.detect / t.n as f64),

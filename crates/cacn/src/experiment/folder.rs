@@ -117,6 +117,7 @@ pub(crate) fn is_batch_file(name: &str) -> bool {
         || name == PARTIAL_DIR
         || name == MANIFEST_FILE
         || OUTPUT_FILES.contains(&name)
+        || (name.starts_with("robustness_") && name.ends_with(".svg"))
         || name.starts_with(".tmp-")
 }
 

@@ -37,15 +37,18 @@ mod run;
 mod seed;
 pub mod stats;
 mod stream;
+pub mod sweep;
 mod table;
 
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use crate::disturbance::Disturbance;
 use crate::generate::{Generator, RandomAirspace, RandomCircle};
 use crate::math::Real;
 use crate::params::Params;
+pub use sweep::Sweep;
 
 pub use aggregate::{
     AGGREGATED, Aggregate, MetricStats, TimingAggregate, aggregate, aggregate_timing,
@@ -305,6 +308,14 @@ pub struct BatchSpec {
     /// The parameters of every scenario (the defaults of the generators), recorded so that
     /// shards run with different defaults are not merged.
     pub params: Params,
+    /// The disturbance of every scenario, before the sweep sets its keys; not written when it
+    /// disturbs nothing.
+    #[serde(default, skip_serializing_if = "Disturbance::is_default")]
+    pub disturbance: Disturbance,
+    /// The swept disturbance keys (`--sweep`): the batch flies every combination of their
+    /// values on every scenario; not written without a sweep.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sweep: Vec<Sweep>,
     /// The slice this folder holds; `None` for a whole batch.
     pub shard: Option<Shard>,
 }
@@ -322,6 +333,8 @@ impl Default for BatchSpec {
                 .to_vec(),
             seed: 1,
             params: Params::default(),
+            disturbance: Disturbance::default(),
+            sweep: Vec::new(),
             shard: None,
         }
     }
@@ -352,9 +365,45 @@ impl BatchSpec {
         (index, self.sizes[index / self.runs], index % self.runs + 1)
     }
 
-    /// The rows of this folder's slice: scenarios × methods.
+    /// The rows of this folder's slice: scenarios × sweep combinations × methods.
     pub fn slice_rows(&self) -> u64 {
-        self.slice_len() * self.methods.len() as u64
+        self.slice_len() * self.variants()
+    }
+
+    /// The combinations of the swept values ([`sweep::points`]; 1 without a sweep).
+    pub fn points(&self) -> usize {
+        sweep::points(&self.sweep)
+    }
+
+    /// The rows of one scenario: sweep combinations × methods, in that order (the methods of
+    /// a combination together, so that paired comparisons read them at once).
+    pub fn variants(&self) -> u64 {
+        self.points() as u64 * self.methods.len() as u64
+    }
+
+    /// (sweep combination, method position) of row `i` of the slice.
+    pub fn variant_of(&self, i: u64) -> (usize, usize) {
+        let m = self.methods.len().max(1) as u64;
+        let p = self.points().max(1) as u64;
+        (((i / m) % p) as usize, (i % m) as usize)
+    }
+
+    /// The columns of `results.csv` after `size,run,seed,method`: one per swept key, then the
+    /// metrics ([`metric_columns`]).
+    pub fn result_columns(&self) -> Vec<String> {
+        self.sweep
+            .iter()
+            .map(|s| s.key.clone())
+            .chain(metric_columns())
+            .collect()
+    }
+
+    /// The cells of the swept keys of combination `p`, as `results.csv` writes them.
+    pub fn sweep_cells(&self, p: usize) -> Vec<String> {
+        sweep::values_at(&self.sweep, p)
+            .into_iter()
+            .map(table::number)
+            .collect()
     }
 
     /// The start-circle radius used for `size` UAVs (m), for [`Generator::RandomCircle`]: the
@@ -424,6 +473,13 @@ impl BatchSpec {
         for m in &self.methods {
             crate::resolve::method_variant(m).map_err(|e| format!("--methods: {e}"))?;
         }
+        if let Some(p) = crate::scenario::disturbance_problems(&self.disturbance)
+            .into_iter()
+            .next()
+        {
+            return Err(format!("{}: {}", p.field, p.message));
+        }
+        sweep::check(&self.sweep, &self.disturbance)?;
         let band = |(lo, hi): (Real, Real)| {
             if lo.is_finite() && hi.is_finite() && lo <= hi {
                 Ok(())

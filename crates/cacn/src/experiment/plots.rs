@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::aggregate::{Aggregate, Analysis, TimingAggregate};
+use super::aggregate::{Aggregate, Analysis, CURVE_METRICS, TimingAggregate};
 use super::folder::OwnedDir;
 use super::stats::Moments;
 use super::{BatchSpec, ExperimentError};
@@ -48,10 +48,13 @@ pub(super) fn write_plots(
     let options = ChartOptions {
         y_from_zero: true,
         show_points: true,
-        notes: vec![
+        notes: [
             "band: 95 % CI of the mean".into(),
             format!("{} runs per count", spec.runs),
-        ],
+        ]
+        .into_iter()
+        .chain(first_point(spec))
+        .collect(),
         ..ChartOptions::default()
     };
     let key = Aggregate::key;
@@ -155,13 +158,19 @@ pub(super) fn write_plots(
 
     // Every run's value, or a uniform sample of BOX_SAMPLE of them (bounded memory); one
     // cluster per UAV count, one colour per method.
+    // With a sweep, at its first combination (groups are sizes, then combinations, then
+    // methods).
     let mut clusters = Vec::new();
-    let mut values = analysis.boxes.iter();
-    for &size in &spec.sizes {
+    let variants = spec.variants() as usize;
+    for (s, &size) in spec.sizes.iter().enumerate() {
         let members = spec
             .methods
             .iter()
-            .map(|m| (m.clone(), values.next().cloned().unwrap_or_default()))
+            .enumerate()
+            .map(|(m, name)| {
+                let values = analysis.boxes.get(s * variants + m);
+                (name.clone(), values.cloned().unwrap_or_default())
+            })
             .collect();
         clusters.push((size.to_string(), members));
     }
@@ -174,7 +183,121 @@ pub(super) fn write_plots(
             &clusters,
         )?)
     })?);
+    written.extend(write_robustness(dir, spec, analysis)?);
     Ok(written)
+}
+
+/// The file of the robustness curve of `metric` against swept key `key`.
+pub(super) fn robustness_file(metric: &str, key: &str) -> String {
+    format!("robustness_{metric}_{key}.svg")
+}
+
+/// The robustness curves of a sweep: for each swept key, each metric of [`CURVE_METRICS`]
+/// (losses of separation per run, minimum separation, extra flight time) against the key's
+/// values, one line per method with its 95 % band, the other swept keys at their first
+/// values, every run of every UAV count pooled.
+fn write_robustness(
+    dir: &OwnedDir,
+    spec: &BatchSpec,
+    analysis: &Analysis,
+) -> Result<Vec<PathBuf>, ExperimentError> {
+    let mut written = Vec::new();
+    let labels = [
+        (
+            "Losses of separation per run",
+            "loss-of-separation episodes per run",
+        ),
+        (
+            "Minimum separation per run",
+            "smallest distance of any pair (m)",
+        ),
+        (
+            "Extra flight time per run",
+            "extra flight time, sum over UAVs (s)",
+        ),
+    ];
+    let n_methods = spec.methods.len();
+    for (j, key) in spec.sweep.iter().enumerate() {
+        let points: Vec<(usize, f64)> = (0..spec.points())
+            .filter_map(|p| {
+                let v = super::sweep::values_at(&spec.sweep, p);
+                let others_first = spec
+                    .sweep
+                    .iter()
+                    .enumerate()
+                    .all(|(i, s)| i == j || v[i] == s.values[0]);
+                others_first.then_some((p, v[j]))
+            })
+            .collect();
+        let others: Vec<String> = spec
+            .sweep
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != j)
+            .map(|(_, s)| format!("{} = {}", s.key, s.values[0]))
+            .collect();
+        for (c, metric) in CURVE_METRICS.iter().enumerate() {
+            let series: Vec<Series> = spec
+                .methods
+                .iter()
+                .enumerate()
+                .map(|(m, method)| {
+                    let mut line = Vec::new();
+                    let mut band = Vec::new();
+                    for &(p, x) in &points {
+                        let moments = &analysis.curves[p * n_methods + m][c];
+                        let Some(mean) = moments.mean else { continue };
+                        let ci = moments.ci95.unwrap_or(0.0);
+                        line.push((x, mean));
+                        band.push((x, mean - ci, mean + ci));
+                    }
+                    Series::new(method.clone(), line).with_band(band)
+                })
+                .collect();
+            let mut notes = vec![
+                "band: 95 % CI of the mean".into(),
+                format!(
+                    "{} runs of each of {} UAVs pooled",
+                    spec.runs,
+                    join_sizes(spec)
+                ),
+            ];
+            if !others.is_empty() {
+                notes.push(others.join(", "));
+            }
+            let options = ChartOptions {
+                y_from_zero: true,
+                show_points: true,
+                notes,
+                ..ChartOptions::default()
+            };
+            let (title, y_label) = labels[c];
+            let file = robustness_file(metric, &key.key);
+            written.push(dir.write_with(&file, |path| {
+                Ok(line_chart(
+                    path,
+                    &format!("{title} against {}", key.key),
+                    &key.key,
+                    y_label,
+                    &series,
+                    &options,
+                )?)
+            })?);
+        }
+    }
+    Ok(written)
+}
+
+/// With a sweep, the note that the plots against the UAV count show its first combination.
+fn first_point(spec: &BatchSpec) -> Option<String> {
+    (!spec.sweep.is_empty()).then(|| {
+        let v: Vec<String> = spec
+            .sweep
+            .iter()
+            .map(|s| format!("{} = {}", s.key, s.values[0]))
+            .collect();
+        format!("at {}", v.join(", "))
+    })
 }
 
 /// The UAV counts of `spec`, comma-separated.

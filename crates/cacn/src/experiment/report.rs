@@ -13,9 +13,24 @@ fn moments_cells(m: &Moments) -> [String; 3] {
     [opt_number(m.mean), opt_number(m.std), opt_number(m.ci95)]
 }
 
+/// The names of the swept keys (the same in every item of a batch).
+fn sweep_keys(sweep: Option<&Vec<(String, f64)>>) -> Vec<String> {
+    sweep.map_or_else(Vec::new, |s| s.iter().map(|(k, _)| k.clone()).collect())
+}
+
+/// The cells of the swept values.
+fn sweep_cells(sweep: &[(String, f64)]) -> Vec<String> {
+    sweep
+        .iter()
+        .map(|(_, v)| super::table::number(*v))
+        .collect()
+}
+
 pub(super) fn summary_csv(summary: &[Aggregate]) -> String {
     let mut out = String::new();
-    let mut header: Vec<String> = vec!["size".into(), "method".into(), "runs".into()];
+    let mut header: Vec<String> = vec!["size".into(), "method".into()];
+    header.extend(sweep_keys(summary.first().map(|a| &a.sweep)));
+    header.push("runs".into());
     for name in AGGREGATED {
         header.extend([
             format!("{name}_mean"),
@@ -46,7 +61,9 @@ pub(super) fn summary_csv(summary: &[Aggregate]) -> String {
     );
     push_record(&mut out, &header);
     for a in summary {
-        let mut f = vec![a.size.to_string(), a.method.clone(), a.runs.to_string()];
+        let mut f = vec![a.size.to_string(), a.method.clone()];
+        f.extend(sweep_cells(&a.sweep));
+        f.push(a.runs.to_string());
         for m in &a.metrics {
             f.extend(moments_cells(&m.moments));
             if m.name == "rtf_mean" {
@@ -75,10 +92,10 @@ pub(super) fn summary_csv(summary: &[Aggregate]) -> String {
 
 pub(super) fn paired_csv(paired: &[PairedDifference]) -> String {
     let mut out = String::new();
-    push_record(
-        &mut out,
-        &[
-            "size",
+    let mut header: Vec<String> = vec!["size".into()];
+    header.extend(sweep_keys(paired.first().map(|p| &p.sweep)));
+    header.extend(
+        [
             "metric",
             "method",
             "reference",
@@ -86,16 +103,19 @@ pub(super) fn paired_csv(paired: &[PairedDifference]) -> String {
             "diff_mean",
             "diff_std",
             "diff_ci95",
-        ],
+        ]
+        .map(String::from),
     );
+    push_record(&mut out, &header);
     for p in paired {
-        let mut f = vec![
-            p.size.to_string(),
+        let mut f = vec![p.size.to_string()];
+        f.extend(sweep_cells(&p.sweep));
+        f.extend([
             p.metric.clone(),
             p.method.clone(),
             p.reference.clone(),
             p.difference.n.to_string(),
-        ];
+        ]);
         f.extend(moments_cells(&p.difference));
         push_record(&mut out, &f);
     }
@@ -104,11 +124,10 @@ pub(super) fn paired_csv(paired: &[PairedDifference]) -> String {
 
 pub(super) fn timing_summary_csv(timing: &[TimingAggregate]) -> String {
     let mut out = String::new();
-    push_record(
-        &mut out,
-        &[
-            "size",
-            "method",
+    let mut header: Vec<String> = vec!["size".into(), "method".into()];
+    header.extend(sweep_keys(timing.first().map(|t| &t.sweep)));
+    header.extend(
+        [
             "runs",
             "compute_s_mean",
             "compute_s_std",
@@ -116,14 +135,14 @@ pub(super) fn timing_summary_csv(timing: &[TimingAggregate]) -> String {
             "compute_s_max",
             "detect_s_mean",
             "resolve_s_mean",
-        ],
+        ]
+        .map(String::from),
     );
+    push_record(&mut out, &header);
     for t in timing {
-        let mut f = vec![
-            t.size.to_string(),
-            t.method.clone(),
-            t.compute.n.to_string(),
-        ];
+        let mut f = vec![t.size.to_string(), t.method.clone()];
+        f.extend(sweep_cells(&t.sweep));
+        f.push(t.compute.n.to_string());
         f.extend(moments_cells(&t.compute));
         f.extend([
             opt_number(t.compute_max),
@@ -247,28 +266,42 @@ fn describe(spec: &BatchSpec) -> String {
     )
 }
 
-/// A markdown table: a row per size, a column per method, cells from `cell`.
+/// A markdown table: a row per size (and sweep combination: a column per swept key), a
+/// column per method, cells from `cell`.
 fn md_table<T>(
     out: &mut String,
     spec: &BatchSpec,
     items: &[T],
-    key: impl Fn(&T) -> (usize, &str),
+    key: impl Fn(&T) -> (usize, usize, &str),
     cell: impl Fn(&T) -> String,
 ) {
-    let _ = writeln!(out, "| UAVs | {} |", spec.methods.join(" | "));
-    let _ = writeln!(out, "|---:|{}", "---:|".repeat(spec.methods.len()));
+    let keys: String = spec.sweep.iter().map(|s| format!(" {} |", s.key)).collect();
+    let _ = writeln!(out, "| UAVs |{keys} {} |", spec.methods.join(" | "));
+    let _ = writeln!(
+        out,
+        "|---:|{}{}",
+        "---:|".repeat(spec.sweep.len()),
+        "---:|".repeat(spec.methods.len())
+    );
     for &size in &spec.sizes {
-        let cells: Vec<String> = spec
-            .methods
-            .iter()
-            .map(|m| {
-                items
-                    .iter()
-                    .find(|a| key(a) == (size, m.as_str()))
-                    .map_or("-".into(), &cell)
-            })
-            .collect();
-        let _ = writeln!(out, "| {size} | {} |", cells.join(" | "));
+        for point in 0..spec.points() {
+            let cells: Vec<String> = spec
+                .methods
+                .iter()
+                .map(|m| {
+                    items
+                        .iter()
+                        .find(|a| key(a) == (size, point, m.as_str()))
+                        .map_or("-".into(), &cell)
+                })
+                .collect();
+            let values: String = spec
+                .sweep_cells(point)
+                .iter()
+                .map(|v| format!(" {v} |"))
+                .collect();
+            let _ = writeln!(out, "| {size} |{values} {} |", cells.join(" | "));
+        }
     }
     out.push('\n');
 }
@@ -285,7 +318,7 @@ pub(super) fn summary_md(
          degrees of freedom (t · sd / √n), over the runs of a UAV count. Every method flew the same \
          scenarios. Wall times are in `timing.md`.\n\n",
     );
-    let key = Aggregate::key;
+    let key = Aggregate::key_at;
     let sections: [(&str, &str, i32); 5] = [
         (
             "extra_time_s",
@@ -405,7 +438,7 @@ pub(super) fn timing_md(spec: &BatchSpec, timing: &[TimingAggregate]) -> String 
          one machine and differ from one execution to the next.\n\n",
     );
     let ms = |x: Option<f64>| x.map(|v| v * 1e3);
-    md_table(&mut out, spec, timing, TimingAggregate::key, |t| {
+    md_table(&mut out, spec, timing, TimingAggregate::key_at, |t| {
         let m = Moments {
             mean: ms(t.compute.mean),
             ci95: ms(t.compute.ci95),

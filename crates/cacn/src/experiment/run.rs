@@ -4,7 +4,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use rayon::prelude::*;
 
-use super::table::{TIMING_KEYS, metric_cells, metric_columns};
+use super::table::{TIMING_KEYS, metric_cells};
 use super::{BatchSpec, ExperimentError, scenario_seed};
 use crate::generate::{Generator, RandomAirspace, RandomCircle, random_airspace, random_circle};
 use crate::math::Real;
@@ -23,7 +23,9 @@ pub struct ResultRow {
     pub seed: u64,
     /// Method name.
     pub method: String,
-    /// The cells of [`BatchResults::columns`].
+    /// The sweep combination ([`BatchSpec::points`]; 0 without a sweep).
+    pub point: usize,
+    /// The cells of [`BatchResults::columns`]: the swept values, then the metrics.
     pub cells: Vec<String>,
 }
 
@@ -38,6 +40,8 @@ pub struct TimingRow {
     pub seed: u64,
     /// Method name.
     pub method: String,
+    /// The sweep combination (0 without a sweep).
+    pub point: usize,
     /// Detection and resolution (s), `compute_s` of `summary.json`.
     pub compute_s: Real,
     /// Of which detection and network building (s).
@@ -49,7 +53,8 @@ pub struct TimingRow {
 /// The rows of a batch, in output order: sizes as given, then runs, then methods as given.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BatchResults {
-    /// The metric columns, after `size,run,seed,method` ([`super::metric_columns`]).
+    /// The columns after `size,run,seed,method` ([`BatchSpec::result_columns`]): the swept
+    /// keys, then the metrics.
     pub columns: Vec<String>,
     /// One row per (size, run, method).
     pub rows: Vec<ResultRow>,
@@ -106,6 +111,7 @@ pub fn scenario_for(
     }
     scenario.params = spec.params.clone();
     scenario.params.seed = seed;
+    scenario.disturbance = spec.disturbance;
     Ok(scenario)
 }
 
@@ -139,8 +145,8 @@ pub fn run_rows(
 ) -> Result<(), ExperimentError> {
     spec.validate()
         .map_err(|m| ExperimentError::input(None, m))?;
-    let methods = spec.methods.len() as u64;
-    let total = spec.slice_len() * methods;
+    let variants = spec.variants();
+    let total = spec.slice_len() * variants;
     let window = (WINDOW_PER_THREAD * rayon::current_num_threads()).max(1) as u64;
     let mut next = skip.min(total);
     while next < total {
@@ -148,9 +154,9 @@ pub fn run_rows(
         let done: Vec<Result<(ResultRow, TimingRow), ExperimentError>> = (next..end)
             .into_par_iter()
             .map(|job| {
-                let (_, size, run) = spec.slice_scenario(job / methods);
-                let method = &spec.methods[(job % methods) as usize];
-                let out = fly_one(spec, size, run, method)?;
+                let (_, size, run) = spec.slice_scenario(job / variants);
+                let (point, m) = spec.variant_of(job);
+                let out = fly_one(spec, size, run, point, &spec.methods[m])?;
                 on_done(&out.0);
                 Ok(out)
             })
@@ -165,32 +171,50 @@ pub fn run_rows(
     Ok(())
 }
 
-/// `method` on scenario (`size`, `run`): its row and its wall times.
+/// `method` on scenario (`size`, `run`) with the disturbance of sweep combination `point`:
+/// its row and its wall times.
 fn fly_one(
     spec: &BatchSpec,
     size: usize,
     run: usize,
+    point: usize,
     method: &str,
 ) -> Result<(ResultRow, TimingRow), ExperimentError> {
-    let scenario = scenario_for(spec, size, run)?;
+    let mut scenario = scenario_for(spec, size, run)?;
+    scenario.disturbance = super::sweep::disturbance_at(&spec.sweep, &spec.disturbance, point);
     let seed = scenario.params.seed;
     let summary = fly(&scenario, method, seed).map_err(|message| {
+        let at = if spec.sweep.is_empty() {
+            String::new()
+        } else {
+            let values: Vec<String> = spec
+                .sweep
+                .iter()
+                .zip(spec.sweep_cells(point))
+                .map(|(s, v)| format!("{}={v}", s.key))
+                .collect();
+            format!(" with {}", values.join(" "))
+        };
         ExperimentError::Run(format!(
-            "{method} on the scenario of {size} UAVs, run {run} (seed {seed}) failed: {message}"
+            "{method} on the scenario of {size} UAVs, run {run} (seed {seed}){at} failed: {message}"
         ))
     })?;
+    let mut cells = spec.sweep_cells(point);
+    cells.extend(metric_cells(&summary));
     let row = ResultRow {
         size,
         run,
         seed,
         method: method.to_string(),
-        cells: metric_cells(&summary),
+        point,
+        cells,
     };
     let timing = TimingRow {
         size,
         run,
         seed,
         method: method.to_string(),
+        point,
         compute_s: summary.compute_s,
         detect_s: summary.detect_s,
         resolve_s: summary.resolve_s,
@@ -220,7 +244,7 @@ pub fn run_batch(
         on_done,
     )?;
     Ok(BatchResults {
-        columns: metric_columns(),
+        columns: spec.result_columns(),
         rows,
         timing,
     })

@@ -713,6 +713,7 @@ impl Importer {
                 start,
                 goal,
                 speed_mps: Some(a.speed_mps),
+                cooperative: true,
             });
         }
         let zs = uavs.iter().flat_map(|u| [u.start.z, u.goal.z]);
@@ -729,6 +730,7 @@ impl Importer {
             name,
             origin: Some(origin),
             params,
+            disturbance: Default::default(),
             uavs,
         })
     }

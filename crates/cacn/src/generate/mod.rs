@@ -49,6 +49,7 @@ fn spec(id: String, start: Vec3, goal: Vec3) -> UavSpec {
         start,
         goal,
         speed_mps: None,
+        cooperative: true,
     }
 }
 
@@ -57,6 +58,7 @@ fn scenario(name: String, uavs: Vec<UavSpec>) -> Scenario {
         name: Some(name),
         origin: None,
         params: Params::default(),
+        disturbance: Default::default(),
         uavs,
     }
 }

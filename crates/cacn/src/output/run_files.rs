@@ -10,6 +10,7 @@ use serde::Serialize;
 use serde_json::{Value, json};
 
 use super::round;
+use crate::disturbance::Disturbance;
 use crate::metrics::Summary;
 use crate::params::Params;
 use crate::picture::{Event, EventKind};
@@ -58,6 +59,10 @@ struct SummaryFile<'a> {
     seed: u64,
     scenario_sha256: &'a str,
     params: &'a Params,
+    #[serde(skip_serializing_if = "Disturbance::is_default")]
+    disturbance: &'a Disturbance,
+    #[serde(skip_serializing_if = "<[String]>::is_empty")]
+    non_cooperative: &'a [String],
 }
 
 /// The text of `summary.json` for `run`.
@@ -68,6 +73,8 @@ pub fn summary_json(run: &RunResult, provenance: &Provenance) -> io::Result<Stri
         seed: run.params.seed,
         scenario_sha256: &provenance.scenario_sha256,
         params: &run.params,
+        disturbance: &run.disturbance,
+        non_cooperative: &run.non_cooperative,
     };
     let mut text = serde_json::to_string_pretty(&file).map_err(io::Error::other)?;
     text.push('\n');

@@ -219,6 +219,8 @@ mod tests {
             method: "contraction".to_owned(),
             ids,
             params: Params::default(),
+            disturbance: Default::default(),
+            non_cooperative: Vec::new(),
             starts,
             goals,
             rows,

@@ -41,6 +41,81 @@ pub fn describe(scenario: &Scenario) -> String {
             let _ = writeln!(out, "  {key} = {value} (default {default})");
         }
     }
+    let d = &scenario.disturbance;
+    if !d.is_default() {
+        out.push_str("disturbance ([disturbance]):\n");
+        let default = crate::disturbance::Disturbance::default();
+        let stale = d
+            .stale_after_s
+            .map_or_else(|| "never".to_owned(), |s| format!("{s}"));
+        let lines = [
+            (
+                "position_noise_m",
+                format!("{}", d.position_noise_m),
+                default.position_noise_m.to_string(),
+            ),
+            (
+                "velocity_noise_mps",
+                format!("{}", d.velocity_noise_mps),
+                default.velocity_noise_mps.to_string(),
+            ),
+            (
+                "latency_s",
+                format!("{}", d.latency_s),
+                default.latency_s.to_string(),
+            ),
+            (
+                "dropout_prob",
+                format!("{}", d.dropout_prob),
+                default.dropout_prob.to_string(),
+            ),
+            ("stale_after_s", stale, "never".to_owned()),
+            (
+                "wind_mps",
+                format!("[{}, {}]", d.wind_mps[0], d.wind_mps[1]),
+                "[0, 0]".to_owned(),
+            ),
+            (
+                "gust_mps",
+                format!("{}", d.gust_mps),
+                default.gust_mps.to_string(),
+            ),
+            (
+                "gust_tau_s",
+                format!("{}", d.gust_tau_s),
+                default.gust_tau_s.to_string(),
+            ),
+            (
+                "command_delay_s",
+                format!("{}", d.command_delay_s),
+                default.command_delay_s.to_string(),
+            ),
+        ];
+        for (key, value, default) in lines {
+            if value != default {
+                let _ = writeln!(out, "  {key} = {value} (default {default})");
+            }
+        }
+    }
+    let passive: Vec<&str> = scenario
+        .uavs
+        .iter()
+        .filter(|u| !u.cooperative)
+        .map(|u| u.id.as_str())
+        .collect();
+    if !passive.is_empty() {
+        const SHOWN: usize = 10;
+        let mut names: Vec<String> = passive.iter().take(SHOWN).map(|id| clip(id)).collect();
+        if passive.len() > SHOWN {
+            names.push(format!("and {} more", passive.len() - SHOWN));
+        }
+        let _ = writeln!(
+            out,
+            "non-cooperative UAVs (fly their routes, ignore commands): {} ({})",
+            passive.len(),
+            names.join(", ")
+        );
+    }
     if scenario.uavs.is_empty() {
         return out;
     }

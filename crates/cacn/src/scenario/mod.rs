@@ -53,6 +53,7 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
+use crate::disturbance::Disturbance;
 use crate::geo::GeoPoint;
 use crate::math::{Real, Vec3};
 use crate::params::Params;
@@ -66,9 +67,10 @@ pub use io::{
 pub(crate) use raw::place;
 pub use schema::json_schema;
 pub use validate::{
-    ALTITUDE_RANGE_M, MAX_DISTANCE_M, MAX_HORIZON_S, MAX_HORIZONTAL_M, MAX_ID_CHARS, MAX_MARGIN,
-    MAX_NAME_CHARS, MAX_SAMPLES, MAX_SENSE_WEIGHT, MAX_STEPS, MAX_TIME_S, MAX_UAVS, MIN_PITCH_RAD,
-    MIN_SEPARATION_M, SPEED_RANGE_MPS, STEP_RANGE_S,
+    ALTITUDE_RANGE_M, MAX_DELAY_S, MAX_DISTANCE_M, MAX_HORIZON_S, MAX_HORIZONTAL_M, MAX_ID_CHARS,
+    MAX_MARGIN, MAX_NAME_CHARS, MAX_POSITION_NOISE_M, MAX_SAMPLES, MAX_SENSE_WEIGHT, MAX_STEPS,
+    MAX_TIME_S, MAX_UAVS, MAX_WIND_MPS, MIN_PITCH_RAD, MIN_SEPARATION_M, SPEED_RANGE_MPS,
+    STEP_RANGE_S, disturbance_problems,
 };
 
 /// One UAV of a scenario: a straight route from `start` to `goal` (metres, local ENU).
@@ -84,6 +86,35 @@ pub struct UavSpec {
     /// Cruise speed (m/s); `None` means `params.speed_mps`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_mps: Option<Real>,
+    /// Whether the UAV takes part in the resolution (the default). A non-cooperative UAV
+    /// (`cooperative = false`) flies its route whatever it is told, is never a key node,
+    /// and the others must avoid it alone.
+    #[serde(
+        default = "cooperative_default",
+        skip_serializing_if = "is_cooperative"
+    )]
+    pub cooperative: bool,
+}
+
+fn cooperative_default() -> bool {
+    true
+}
+
+fn is_cooperative(c: &bool) -> bool {
+    *c
+}
+
+impl UavSpec {
+    /// A cooperative UAV flying from `start` to `goal` at the scenario's speed.
+    pub fn new(id: impl Into<String>, start: Vec3, goal: Vec3) -> Self {
+        Self {
+            id: id.into(),
+            start,
+            goal,
+            speed_mps: None,
+            cooperative: true,
+        }
+    }
 }
 
 /// A complete scenario: parameters and UAVs.
@@ -107,6 +138,10 @@ pub struct Scenario {
     /// Parameters; every key optional.
     #[serde(default)]
     pub params: Params,
+    /// The imperfections of the run (`[disturbance]` in a file): sensor errors, wind,
+    /// response delay. The default disturbs nothing and is not written.
+    #[serde(default, skip_serializing_if = "Disturbance::is_default")]
+    pub disturbance: Disturbance,
     /// The UAVs (`[[uav]]` tables in TOML, the `uav` array in JSON).
     #[serde(default, rename = "uav")]
     pub uavs: Vec<UavSpec>,
@@ -125,6 +160,11 @@ impl Scenario {
         let mut s = self.clone();
         s.uavs.sort_by(|a, b| a.id.cmp(&b.id));
         std::borrow::Cow::Owned(s)
+    }
+
+    /// Whether any UAV is non-cooperative.
+    pub fn has_non_cooperative(&self) -> bool {
+        self.uavs.iter().any(|u| !u.cooperative)
     }
 
     /// The cruise speed of UAV `i` (m/s).

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::Problem;
 use super::{Scenario, UavSpec};
+use crate::disturbance::Disturbance;
 use crate::geo::{GeoPoint, geodetic_to_enu};
 use crate::math::{Real, Vec3};
 use crate::params::Params;
@@ -94,6 +95,12 @@ pub(super) struct RawUav {
     goal: RawPosition,
     #[serde(default)]
     speed_mps: Option<Real>,
+    #[serde(default = "yes")]
+    cooperative: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// A scenario as written: the same keys as [`Scenario`], positions not yet placed.
@@ -110,6 +117,8 @@ pub(super) struct RawScenario {
     origin: Option<RawGeo>,
     #[serde(default)]
     params: Params,
+    #[serde(default)]
+    disturbance: Disturbance,
     #[serde(default, rename = "uav")]
     uavs: Vec<RawUav>,
 }
@@ -184,6 +193,7 @@ impl RawScenario {
                     start,
                     goal,
                     speed_mps: u.speed_mps,
+                    cooperative: u.cooperative,
                 }
             })
             .collect();
@@ -191,6 +201,7 @@ impl RawScenario {
             name: self.name,
             origin,
             params: self.params,
+            disturbance: self.disturbance,
             uavs,
         };
         (scenario, placing)

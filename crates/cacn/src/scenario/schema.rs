@@ -10,6 +10,10 @@
 
 use serde_json::{Value, json};
 
+use super::validate::{
+    MAX_DELAY_S, MAX_HORIZON_S, MAX_POSITION_NOISE_M, MAX_WIND_MPS, SPEED_RANGE_MPS,
+};
+
 /// The `$id` of the scenario schema: a URN, since the schema is served by the `cacn schema`
 /// command rather than from a web address; it names the format's version, and changes only
 /// when a file valid under it might no longer be.
@@ -66,6 +70,33 @@ pub fn json_schema() -> Value {
                 "enum": ["ladder", "spec"],
                 "description": "Vertical rate: faster when the spec's rate cannot clear (ladder), or the spec's alone. Default ladder.",
             },
+        },
+    });
+    let bounded = |max: f64, description: &str| json!({"type": "number", "minimum": 0, "maximum": max, "description": description});
+    let disturbance = json!({
+        "type": "object",
+        "additionalProperties": false,
+        "description": "Imperfect traffic: errors of the picture, wind and response delay; every key optional, the defaults disturb nothing.",
+        "properties": {
+            "position_noise_m": bounded(MAX_POSITION_NOISE_M, "σ of the Gaussian error of each coordinate of a track's position in the picture (m). Default 0."),
+            "velocity_noise_mps": bounded(SPEED_RANGE_MPS.1, "σ of the Gaussian error of each component of a track's velocity in the picture (m/s). Default 0."),
+            "latency_s": bounded(MAX_DELAY_S, "Age of the picture (s): it shows each track as it was this long ago. Default 0."),
+            "dropout_prob": bounded(1.0, "Probability that a track's update is missing in a step; the picture coasts the last one. Default 0."),
+            "stale_after_s": {
+                "type": ["number", "null"], "exclusiveMinimum": 0, "maximum": MAX_HORIZON_S,
+                "description": "A track not updated for this long is dropped from the picture (s); absent: never.",
+            },
+            "wind_mps": {
+                "type": "array", "items": {"type": "number", "minimum": -MAX_WIND_MPS, "maximum": MAX_WIND_MPS},
+                "minItems": 2, "maxItems": 2,
+                "description": "Steady wind [east, north] (m/s), at most 100 m/s. Default [0, 0].",
+            },
+            "gust_mps": bounded(MAX_WIND_MPS, "σ of each horizontal component of a random gust (m/s). Default 0."),
+            "gust_tau_s": {
+                "type": "number", "exclusiveMinimum": 0, "maximum": MAX_HORIZON_S,
+                "description": "Correlation time of the gust, an Ornstein-Uhlenbeck process (s). Default 10.",
+            },
+            "command_delay_s": bounded(MAX_DELAY_S, "Time from a command to the vehicle starting to follow it (s). Default 0."),
         },
     });
     json!({
@@ -138,6 +169,7 @@ pub fn json_schema() -> Value {
                     "cn": cn,
                 },
             },
+            "disturbance": disturbance,
             "uav": {
                 "type": "array",
                 "minItems": 1,
@@ -177,6 +209,10 @@ pub fn json_schema() -> Value {
                     "start": {"$ref": "#/$defs/position", "description": "Start position."},
                     "goal": {"$ref": "#/$defs/position", "description": "Goal position."},
                     "speed_mps": positive("Cruise speed (m/s); overrides params.speed_mps."),
+                    "cooperative": {
+                        "type": "boolean",
+                        "description": "false: the UAV flies its route whatever it is told, is never a key node, and the others avoid it alone. Default true.",
+                    },
                 },
             },
         },
@@ -214,5 +250,25 @@ mod tests {
             assert!(props.contains_key(key));
         }
         assert_eq!(props.len(), params.len().max(props.len()));
+    }
+
+    #[test]
+    fn schema_names_every_disturbance_key() {
+        let schema = json_schema();
+        let props = schema["properties"]["disturbance"]["properties"]
+            .as_object()
+            .unwrap();
+        let d = crate::disturbance::Disturbance {
+            stale_after_s: Some(1.0),
+            ..Default::default()
+        };
+        let Value::Object(keys) = serde_json::to_value(d).unwrap() else {
+            panic!("a disturbance serialises as an object");
+        };
+        assert_eq!(
+            props.keys().collect::<Vec<_>>(),
+            keys.keys().collect::<Vec<_>>()
+        );
+        assert!(schema["$defs"]["uav"]["properties"]["cooperative"].is_object());
     }
 }

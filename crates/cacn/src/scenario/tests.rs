@@ -168,16 +168,21 @@ prop_compose! {
         step in finite(), sep in finite(), seed in 0..=i64::MAX as u64,
         t_net in proptest::option::of(finite()),
         uavs in proptest::collection::vec(
-            ("[a-zA-Z0-9 _\"\\\\é,\\[\\]]{0,8}", vec3(), vec3(), proptest::option::of(finite())),
+            ("[a-zA-Z0-9 _\"\\\\é,\\[\\]]{0,8}", vec3(), vec3(), proptest::option::of(finite()),
+             any::<bool>()),
             0..5),
+        noise in finite(), stale in proptest::option::of(finite()), wind in (finite(), finite()),
     ) -> Scenario {
         let mut s = Scenario { name, ..Scenario::default() };
         s.params.step_s = step;
         s.params.separation_m = sep;
         s.params.seed = seed;
         s.params.t_net_s = t_net;
-        s.uavs = uavs.into_iter().map(|(id, start, goal, speed_mps)| UavSpec {
-            id, start, goal, speed_mps,
+        s.disturbance.position_noise_m = noise;
+        s.disturbance.stale_after_s = stale;
+        s.disturbance.wind_mps = [wind.0, wind.1];
+        s.uavs = uavs.into_iter().map(|(id, start, goal, speed_mps, cooperative)| UavSpec {
+            id, start, goal, speed_mps, cooperative,
         }).collect();
         s
     }
@@ -532,6 +537,7 @@ fn scenario_many_close_starts_are_counted_not_listed() {
             start: Vec3::new(i as Real, 0.0, 100.0),
             goal: Vec3::new(5000.0, 0.0, 100.0),
             speed_mps: None,
+            cooperative: true,
         })
         .collect();
     // 30 UAVs 1 m apart: every pair closer than 35 m, 435 pairs.
@@ -554,6 +560,7 @@ proptest! {
             start: Vec3::new(x, y, z),
             goal: Vec3::new(x + 5000.0, y, z),
             speed_mps: None,
+            cooperative: true,
         }).collect();
         let mut expected = 0;
         for i in 0..s.uavs.len() {
@@ -724,4 +731,150 @@ fn scenario_built_in_case_study_is_valid_and_round_trips() {
     assert_eq!(parse_str(&toml, Format::Toml, "case study").unwrap(), s);
     let json = to_json_string(&s).unwrap();
     assert_eq!(parse_str(&json, Format::Json, "case study").unwrap(), s);
+}
+
+// ---- the [disturbance] table and non-cooperative UAVs ----
+
+#[test]
+fn scenario_disturbance_and_cooperative_are_read_and_written() {
+    let text = format!(
+        "{BASE}cooperative = false\n[disturbance]\nposition_noise_m = 5.0\nlatency_s = 1.5\n\
+         dropout_prob = 0.2\nstale_after_s = 4.0\nwind_mps = [3.0, -1.0]\ngust_mps = 1.0\n\
+         command_delay_s = 5.0\n"
+    );
+    let s = parse_str(&text, Format::Toml, "d.toml").unwrap();
+    assert!(s.uavs[0].cooperative && !s.uavs[1].cooperative);
+    let d = s.disturbance;
+    assert_eq!(
+        (
+            d.position_noise_m,
+            d.latency_s,
+            d.dropout_prob,
+            d.stale_after_s
+        ),
+        (5.0, 1.5, 0.2, Some(4.0))
+    );
+    assert_eq!(
+        (d.wind_mps, d.gust_mps, d.gust_tau_s),
+        ([3.0, -1.0], 1.0, 10.0)
+    );
+    assert_eq!((d.velocity_noise_mps, d.command_delay_s), (0.0, 5.0));
+    let toml = to_toml_string(&s).unwrap();
+    assert!(
+        toml.contains("[disturbance]") && toml.contains("cooperative = false"),
+        "{toml}"
+    );
+    assert_eq!(parse_str(&toml, Format::Toml, "rt").unwrap(), s);
+    let json = to_json_string(&s).unwrap();
+    assert_eq!(parse_str(&json, Format::Json, "rt").unwrap(), s);
+    let text = describe(&s);
+    assert!(text.contains("latency_s = 1.5 (default 0)"), "{text}");
+    assert!(
+        text.contains("wind_mps = [3, -1] (default [0, 0])"),
+        "{text}"
+    );
+    assert!(
+        text.contains("non-cooperative UAVs (fly their routes, ignore commands): 1 (B)"),
+        "{text}"
+    );
+    assert!(!text.contains("gust_tau_s"), "{text}");
+
+    // The defaults are not written: files and hashes of undisturbed scenarios stay as they were.
+    let s = parse_str(BASE, Format::Toml, "base").unwrap();
+    assert!(s.disturbance.is_default() && s.uavs.iter().all(|u| u.cooperative));
+    let toml = to_toml_string(&s).unwrap();
+    assert!(
+        !toml.contains("disturbance") && !toml.contains("cooperative"),
+        "{toml}"
+    );
+    assert!(!to_json_string(&s).unwrap().contains("cooperative"));
+    assert!(!describe(&s).contains("disturbance"));
+}
+
+#[test]
+fn scenario_disturbance_ranges() {
+    let d = |line: &str| {
+        let text = format!("{BASE}[disturbance]\n{line}\n");
+        match parse_str(&text, Format::Toml, "t") {
+            Ok(_) => Vec::new(),
+            Err(e) => e
+                .problems
+                .into_iter()
+                .map(|p| (p.field, p.message))
+                .collect(),
+        }
+    };
+    let field = |line: &str| d(line).into_iter().map(|(f, _)| f).collect::<Vec<_>>();
+    for ok in [
+        "position_noise_m = 0",
+        "position_noise_m = 30",
+        "dropout_prob = 1",
+        "latency_s = 60",
+        "wind_mps = [60, -80]",
+        "stale_after_s = 0.5",
+        "gust_tau_s = 0.1",
+        "command_delay_s = 5",
+        "velocity_noise_mps = 2",
+    ] {
+        assert!(d(ok).is_empty(), "{ok}: {:?}", d(ok));
+    }
+    assert_eq!(
+        field("position_noise_m = -1"),
+        ["disturbance.position_noise_m"]
+    );
+    assert_eq!(
+        field("position_noise_m = 1e5"),
+        ["disturbance.position_noise_m"]
+    );
+    assert_eq!(
+        field("velocity_noise_mps = -0.5"),
+        ["disturbance.velocity_noise_mps"]
+    );
+    assert_eq!(field("latency_s = -1"), ["disturbance.latency_s"]);
+    assert_eq!(field("latency_s = 61"), ["disturbance.latency_s"]);
+    assert_eq!(field("dropout_prob = 1.5"), ["disturbance.dropout_prob"]);
+    assert_eq!(field("dropout_prob = -0.1"), ["disturbance.dropout_prob"]);
+    assert_eq!(field("stale_after_s = 0"), ["disturbance.stale_after_s"]);
+    assert_eq!(field("wind_mps = [80, 80]"), ["disturbance.wind_mps"]);
+    assert_eq!(field("wind_mps = [1, nan]"), ["disturbance.wind_mps[1]"]);
+    assert_eq!(field("gust_mps = -2"), ["disturbance.gust_mps"]);
+    assert_eq!(field("gust_tau_s = 0"), ["disturbance.gust_tau_s"]);
+    assert_eq!(
+        field("command_delay_s = 100"),
+        ["disturbance.command_delay_s"]
+    );
+    assert_eq!(
+        field("command_delay_s = nan"),
+        ["disturbance.command_delay_s"]
+    );
+    assert_eq!(
+        d("dropout_prob = 1.5")[0].1,
+        "dropout probability must be at most 1, got 1.5"
+    );
+    assert_eq!(
+        d("position_noise_m = -1")[0].1,
+        "position noise σ must be >= 0, got -1"
+    );
+    // Located at the value, named by the key; an unknown key gets a suggestion.
+    let e = toml_err(&format!("{BASE}[disturbance]\ndropout_prob = 2\n"));
+    assert_eq!((only(&e).line, only(&e).column), (Some(13), Some(16)));
+    assert!(
+        e.to_string()
+            .starts_with("t.toml:13:16: disturbance.dropout_prob: "),
+        "{e}"
+    );
+    let e = toml_err(&format!("{BASE}[disturbance]\nlatency = 2\n"));
+    assert!(
+        only(&e).message.contains("did you mean `latency_s`?"),
+        "{e}"
+    );
+    let e = toml_err(&format!("{BASE}[disturbance]\nwind_mps = [1, 2, 3]\n"));
+    assert_eq!(only(&e).field, "disturbance.wind_mps", "{e}");
+    let e = toml_err(&BASE.replace("id = \"B\"", "id = \"B\"\ncooperative = \"no\""));
+    assert_eq!(only(&e).field, "uav[1].cooperative", "{e}");
+    let e = json_err(
+        r#"{"disturbance": {"latency_s": -1}, "uav": [{"id": "A", "start": [0, 0, 1], "goal": [9, 0, 1]}]}"#,
+    );
+    assert_eq!(only(&e).field, "disturbance.latency_s", "{e}");
+    assert_eq!(only(&e).line, Some(1), "{e}");
 }

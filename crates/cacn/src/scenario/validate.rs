@@ -13,6 +13,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use super::Scenario;
 use super::error::Problem;
+use crate::disturbance::Disturbance;
 use crate::math::{Real, Vec3, horizontal};
 use crate::params::Params;
 
@@ -78,6 +79,17 @@ pub const MAX_MARGIN: Real = 100.0;
 /// The largest sense weight.
 pub const MAX_SENSE_WEIGHT: Real = 1e6;
 
+/// The largest σ of the position noise of the picture (m): 10 km, beyond which a track says
+/// nothing about where its UAV is.
+pub const MAX_POSITION_NOISE_M: Real = 10_000.0;
+
+/// The longest latency of the picture and the longest command delay (s): a minute, far beyond
+/// any surveillance or pilot; the picture's history is held for this long.
+pub const MAX_DELAY_S: Real = 60.0;
+
+/// The strongest wind, steady (its speed) or gust σ (m/s): a category-5 hurricane's.
+pub const MAX_WIND_MPS: Real = 100.0;
+
 impl Scenario {
     /// Every problem of the scenario, without locations (see [`super::load`] for located
     /// ones). Empty means valid: every number finite and within its range (an origin's
@@ -129,6 +141,7 @@ impl Scenario {
             c.within_altitude("origin.alt_m", "origin altitude", o.alt_m);
         }
         let limits = check_params(&mut c, &self.params);
+        check_disturbance(&mut c, &self.disturbance);
         check_uavs(&mut c, self, limits);
         c.problems
     }
@@ -206,6 +219,9 @@ pub(super) fn non_finite(s: &Scenario) -> Vec<Problem> {
         ] {
             check(&|| format!("origin.{name}"), v);
         }
+    }
+    for (name, v) in s.disturbance.numbers() {
+        check(&|| format!("disturbance.{name}"), v);
     }
     for (i, u) in s.uavs.iter().enumerate() {
         for (name, point) in [("start", u.start), ("goal", u.goal)] {
@@ -297,8 +313,8 @@ impl Checker {
             self.push(
                 field,
                 format!(
-                    "{what} must be at least {} {unit}, got {}",
-                    show(lo),
+                    "{what} must be at least {}, got {}",
+                    with_unit(lo, unit),
                     show(v)
                 ),
             );
@@ -317,8 +333,8 @@ impl Checker {
             self.push(
                 field,
                 format!(
-                    "{what} must be at most {} {unit}, got {}",
-                    show(hi),
+                    "{what} must be at most {}, got {}",
+                    with_unit(hi, unit),
                     show(v)
                 ),
             );
@@ -506,6 +522,89 @@ fn check_params(c: &mut Checker, p: &Params) -> Limits {
         altitude,
         pitch_max_rad: pitch.then_some(p.pitch_max_rad),
     }
+}
+
+/// The problems of a disturbance alone (fields `disturbance.KEY`): the rules of
+/// [`Scenario::validate`] for the `[disturbance]` table, for settings given elsewhere
+/// (`cacn batch --sweep`).
+pub fn disturbance_problems(d: &Disturbance) -> Vec<Problem> {
+    let mut c = Checker {
+        problems: Vec::new(),
+    };
+    for (name, v) in d.numbers() {
+        if !v.is_finite() {
+            c.push(
+                format!("disturbance.{name}"),
+                format!("must be a finite number, got {v}"),
+            );
+        }
+    }
+    check_disturbance(&mut c, d);
+    c.problems
+}
+
+/// The `[disturbance]` table: every σ, time and probability non-negative and within its
+/// bound, probabilities at most 1, correlation and stale times positive.
+fn check_disturbance(c: &mut Checker, d: &Disturbance) {
+    let f = |key: &str| format!("disturbance.{key}");
+    c.non_negative_up_to(
+        &f("position_noise_m"),
+        "position noise σ",
+        d.position_noise_m,
+        MAX_POSITION_NOISE_M,
+        "m",
+    );
+    c.non_negative_up_to(
+        &f("velocity_noise_mps"),
+        "velocity noise σ",
+        d.velocity_noise_mps,
+        SPEED_RANGE_MPS.1,
+        "m/s",
+    );
+    c.non_negative_up_to(&f("latency_s"), "latency", d.latency_s, MAX_DELAY_S, "s");
+    c.non_negative_up_to(
+        &f("dropout_prob"),
+        "dropout probability",
+        d.dropout_prob,
+        1.0,
+        "",
+    );
+    if let Some(t) = d.stale_after_s {
+        c.positive_within(
+            &f("stale_after_s"),
+            "stale time",
+            t,
+            (0.0, MAX_HORIZON_S),
+            "s",
+        );
+    }
+    let [e, n] = d.wind_mps;
+    if e.is_finite() && n.is_finite() && e.hypot(n) > MAX_WIND_MPS {
+        c.push(
+            f("wind_mps"),
+            format!(
+                "wind speed must be at most {MAX_WIND_MPS} m/s, got {} ([{}, {}])",
+                fmt_num(e.hypot(n)),
+                show(e),
+                show(n)
+            ),
+        );
+    }
+    c.non_negative_up_to(&f("gust_mps"), "gust σ", d.gust_mps, MAX_WIND_MPS, "m/s");
+    c.positive_within(
+        &f("gust_tau_s"),
+        "gust correlation time",
+        d.gust_tau_s,
+        (0.0, MAX_HORIZON_S),
+        "s",
+    );
+    c.non_negative_up_to(
+        &f("command_delay_s"),
+        "command delay",
+        d.command_delay_s,
+        MAX_DELAY_S,
+        "s",
+    );
 }
 
 fn check_uavs(c: &mut Checker, s: &Scenario, limits: Limits) {
@@ -762,6 +861,15 @@ fn show(v: Real) -> String {
         format!("{v:e}")
     } else {
         format!("{v}")
+    }
+}
+
+/// A bound and its unit for a message (`60 s`, or `1` without a unit).
+fn with_unit(v: Real, unit: &str) -> String {
+    if unit.is_empty() {
+        show(v)
+    } else {
+        format!("{} {unit}", show(v))
     }
 }
 

@@ -2,6 +2,7 @@
 //! that fills the picture, a [`Plant`] that applies commands and moves the fleet, and the
 //! resolution loop of Algorithm 1 over time with its record.
 
+pub mod disturbed;
 mod fleet;
 mod plant;
 mod record;

@@ -82,6 +82,10 @@ pub struct RunResult {
     pub ids: Vec<String>,
     /// Parameters in force.
     pub params: Params,
+    /// The disturbance the run flew in (`[disturbance]`; the default disturbs nothing).
+    pub disturbance: crate::disturbance::Disturbance,
+    /// Ids of the non-cooperative UAVs, in scenario order.
+    pub non_cooperative: Vec<String>,
     /// Route starts (m).
     pub starts: Vec<Vec3>,
     /// Route goals (m).

@@ -37,9 +37,10 @@ use crate::scenario::Scenario;
 ///     name: Some("head-on".into()),
 ///     origin: None,
 ///     params: Default::default(),
+///     disturbance: Default::default(),
 ///     uavs: vec![
-///         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None },
-///         UavSpec { id: "B".into(), start: Vec3::new(2000.0, 0.0, 100.0), goal: Vec3::new(0.0, 0.0, 100.0), speed_mps: None },
+///         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None, cooperative: true },
+///         UavSpec { id: "B".into(), start: Vec3::new(2000.0, 0.0, 100.0), goal: Vec3::new(0.0, 0.0, 100.0), speed_mps: None, cooperative: true },
 ///     ],
 /// };
 /// let mut resolver = resolver_by_name("contraction", 1).unwrap();
@@ -54,7 +55,17 @@ pub fn run(scenario: &Scenario, resolver: &mut dyn Resolver) -> RunResult {
     let scenario = &*scenario.in_id_order();
     let params = &scenario.params;
     let max_steps = (params.max_time_s / params.step_s).ceil() as usize;
-    let mut sim = Simulation::new(scenario, BroadPhase::Grid);
+    // A disturbed scenario ([disturbance], non-cooperative UAVs) flies with its sensor and
+    // plant; the ideal one with the perfect sensor and still air.
+    let mut sim = match super::disturbed::models(scenario) {
+        Some((sensor, plant)) => Simulation::with_models(
+            scenario,
+            BroadPhase::Grid,
+            Box::new(sensor),
+            Box::new(plant),
+        ),
+        None => Simulation::new(scenario, BroadPhase::Grid),
+    };
     let mut recorder = Recorder::new(AlertThresholds::from_params(params));
     while sim.steps() < max_steps && sim.uavs().iter().any(|u| u.is_active()) {
         sim.step(resolver, &mut recorder);
@@ -389,6 +400,13 @@ impl Recorder {
             method: summary.method.clone(),
             ids,
             params: params.clone(),
+            disturbance: scenario.disturbance,
+            non_cooperative: scenario
+                .uavs
+                .iter()
+                .filter(|u| !u.cooperative)
+                .map(|u| u.id.clone())
+                .collect(),
             starts: scenario.uavs.iter().map(|u| u.start).collect(),
             goals: scenario.uavs.iter().map(|u| u.goal).collect(),
             rows,

@@ -36,8 +36,8 @@ use crate::step::Decision;
 /// use cacn::sim::Simulation;
 /// let scenario = Scenario {
 ///     uavs: vec![
-///         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None },
-///         UavSpec { id: "B".into(), start: Vec3::new(2000.0, 0.0, 100.0), goal: Vec3::new(0.0, 0.0, 100.0), speed_mps: None },
+///         UavSpec { id: "A".into(), start: Vec3::new(0.0, 0.0, 100.0), goal: Vec3::new(2000.0, 0.0, 100.0), speed_mps: None, cooperative: true },
+///         UavSpec { id: "B".into(), start: Vec3::new(2000.0, 0.0, 100.0), goal: Vec3::new(0.0, 0.0, 100.0), speed_mps: None, cooperative: true },
 ///     ],
 ///     ..Scenario::default()
 /// };

@@ -8,9 +8,9 @@ use super::super::folder::{
     Manifest, OwnedDir, PARQUET_FILE, RESULTS_FILE, TIMING_FILE, canonical,
 };
 use super::super::stream::{TableReader, TableWriter, digest_file};
-use super::super::table::{KEYS, TIMING_KEYS as TIMES};
+use super::super::table::KEYS;
 use super::super::{BatchSpec, ExperimentError, Shard};
-use super::read::{check_digest, check_keys, differences, finished_folder, input};
+use super::read::{check_digest, check_keys, differences, finished_folder, input, timing_header};
 use super::write::{Finished, FolderOptions, finish, refuse_foreign};
 
 /// Joins the finished shard folders `dirs` of one batch into `out`, streaming: the rows are
@@ -127,7 +127,8 @@ pub fn merge_into(
     let partial = owned.partial();
     let mut results = TableWriter::create(&partial.join(RESULTS_FILE))?;
     let mut timing = TableWriter::create(&partial.join(TIMING_FILE))?;
-    let times: Vec<&str> = KEYS.iter().chain(TIMES.iter()).copied().collect();
+    let times = timing_header(&whole);
+    let times: Vec<&str> = times.iter().map(String::as_str).collect();
     for (name, writer, start) in [
         (RESULTS_FILE, &mut results, &KEYS[..]),
         (TIMING_FILE, &mut timing, &times[..]),
@@ -168,11 +169,11 @@ fn interleave(
     out.record(&header)?;
     let whole = parts[0].2.whole();
     let n = parts.len();
-    let methods = whole.methods.len() as u64;
+    let variants = whole.variants();
     let mut taken = vec![0u64; n];
     for scenario in 0..whole.slice_len() {
         let j = (scenario % n as u64) as usize;
-        for _ in 0..methods {
+        for _ in 0..variants {
             let spec = &parts[j].2;
             let reader = &mut readers[j];
             let path = reader.path().to_path_buf();

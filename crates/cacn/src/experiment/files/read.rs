@@ -45,15 +45,24 @@ impl<'s> Tables<'s> {
     }
 }
 
+/// The header of `timing.csv`: the keys, the swept keys, the wall times.
+pub(super) fn timing_header(spec: &BatchSpec) -> Vec<String> {
+    KEYS.iter()
+        .map(|k| k.to_string())
+        .chain(spec.sweep.iter().map(|s| s.key.clone()))
+        .chain(TIMES.iter().map(|k| k.to_string()))
+        .collect()
+}
+
 /// The expected keys of row `i` of `spec`'s slice.
 fn expected_keys(spec: &BatchSpec, i: u64) -> (usize, usize, u64, &str) {
-    let m = spec.methods.len() as u64;
-    let (_, size, run) = spec.slice_scenario(i / m);
+    let (_, size, run) = spec.slice_scenario(i / spec.variants());
+    let (_, m) = spec.variant_of(i);
     (
         size,
         run,
         scenario_seed(spec.seed, size, run),
-        spec.methods[(i % m) as usize].as_str(),
+        spec.methods[m].as_str(),
     )
 }
 
@@ -91,6 +100,16 @@ pub(super) fn check_keys<'r>(
             ),
         ));
     }
+    let (point, _) = spec.variant_of(i);
+    for (k, (s, want)) in spec.sweep.iter().zip(spec.sweep_cells(point)).enumerate() {
+        let got = rec.get(KEYS.len() + k).unwrap_or("");
+        if got != want {
+            return Err(input(
+                path,
+                format!("line {line}: expected {} {want}, found {got:?}", s.key),
+            ));
+        }
+    }
     Ok(found)
 }
 
@@ -118,6 +137,7 @@ impl RowSource for Tables<'_> {
                 size,
                 run,
                 method,
+                point: self.spec.variant_of(i).0,
                 cells: Cells::Record(rec),
             })?;
             i += 1;
@@ -131,8 +151,10 @@ impl RowSource for Tables<'_> {
         &self,
         f: &mut dyn FnMut(&TimingRow) -> Result<(), ExperimentError>,
     ) -> Result<(), ExperimentError> {
-        let expected: Vec<&str> = KEYS.iter().chain(TIMES.iter()).copied().collect();
+        let header = timing_header(self.spec);
+        let expected: Vec<&str> = header.iter().map(String::as_str).collect();
         let mut reader = TableReader::open(&self.timing, &expected)?;
+        let at = KEYS.len() + self.spec.sweep.len();
         let mut i = 0u64;
         while let Some((line, rec)) = reader.next_record()? {
             let (size, run, seed, method) = check_keys(self.spec, &self.timing, line, i, rec)?;
@@ -149,9 +171,10 @@ impl RowSource for Tables<'_> {
                 run,
                 seed,
                 method: method.to_string(),
-                compute_s: t(4)?,
-                detect_s: t(5)?,
-                resolve_s: t(6)?,
+                point: self.spec.variant_of(i).0,
+                compute_s: t(at)?,
+                detect_s: t(at + 1)?,
+                resolve_s: t(at + 2)?,
             })?;
             i += 1;
         }
@@ -259,6 +282,7 @@ pub fn read_batch_dir(dir: &Path) -> Result<(BatchSpec, BatchResults), Experimen
             run: r.run,
             seed: scenario_seed(spec.seed, r.size, r.run),
             method: r.method.to_string(),
+            point: r.point,
             cells: rec.iter().skip(KEYS.len()).map(String::from).collect(),
         });
         Ok(())

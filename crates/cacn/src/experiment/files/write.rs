@@ -15,12 +15,11 @@ use super::super::folder::{
 use super::super::parquet::write_parquet;
 use super::super::report::{paired_csv, summary_csv, summary_md, timing_md, timing_summary_csv};
 use super::super::stream::{TableWriter, digest_file};
-use super::super::table::{KEYS, TIMING_KEYS as TIMES, number};
+use super::super::table::{KEYS, number};
 use super::super::{
-    Aggregate, BatchResults, BatchSpec, ExperimentError, ResultRow, TimingRow, metric_columns,
-    run_rows,
+    Aggregate, BatchResults, BatchSpec, ExperimentError, ResultRow, TimingRow, run_rows,
 };
-use super::read::{Tables, differences, input};
+use super::read::{Tables, differences, input, timing_header};
 
 /// How often, by default, the rows written so far are made durable and recorded in the
 /// checkpoint: a resume redoes at most about this much work.
@@ -82,9 +81,13 @@ impl<'a> Stage<'a> {
     fn create(dir: &'a OwnedDir, spec: &'a BatchSpec) -> Result<Self, ExperimentError> {
         let partial = dir.partial();
         let mut results = TableWriter::create(&partial.join(RESULTS_FILE))?;
-        results.record(KEYS.iter().map(|s| s.to_string()).chain(metric_columns()))?;
+        results.record(
+            KEYS.iter()
+                .map(|s| s.to_string())
+                .chain(spec.result_columns()),
+        )?;
         let mut timing = TableWriter::create(&partial.join(TIMING_FILE))?;
-        timing.record(KEYS.iter().chain(TIMES.iter()))?;
+        timing.record(timing_header(spec))?;
         let mut stage = Self {
             dir,
             spec,
@@ -125,11 +128,12 @@ impl<'a> Stage<'a> {
         ];
         self.results
             .record(keys.iter().chain(row.cells.iter()).map(String::as_bytes))?;
-        self.timing.record(keys.iter().cloned().chain([
-            number(t.compute_s),
-            number(t.detect_s),
-            number(t.resolve_s),
-        ]))?;
+        self.timing.record(
+            keys.iter()
+                .cloned()
+                .chain(self.spec.sweep_cells(t.point))
+                .chain([number(t.compute_s), number(t.detect_s), number(t.resolve_s)]),
+        )?;
         self.rows += 1;
         if self.last_checkpoint.elapsed() >= self.every {
             self.checkpoint()?;
@@ -408,7 +412,7 @@ pub fn write_batch(
     refuse_foreign(dir, &found, FolderOptions::default())?;
     owned.clear()?;
     let mut stage = Stage::create(&owned, spec)?;
-    if results.columns != metric_columns() {
+    if results.columns != spec.result_columns() {
         return Err(ExperimentError::input(
             None,
             "the results' columns are not those of this version",
