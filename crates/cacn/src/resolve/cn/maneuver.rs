@@ -2,7 +2,7 @@
 //! command that reaches it by the closest approach, and the test for going back to the route.
 
 use crate::detect::{PairGeometry, interval_within};
-use crate::math::{Real, horizontal};
+use crate::math::{Real, Vec3, horizontal};
 use crate::network::ThreatNetwork;
 use crate::params::{Params, RateRule, TargetRule};
 use crate::picture::Sense;
@@ -30,6 +30,13 @@ pub struct LevelConstraint {
     /// command (avoiding: its target; returning: its route): two UAVs of one encounter that
     /// both manoeuvre must not cross each other's level (TCAS's complementary senses).
     pub committed: Option<Real>,
+    /// Its position now (m).
+    pub pos: Vec3,
+    /// Its velocity now (m/s).
+    pub vel: Vec3,
+    /// The level its vertical motion stops at (its target while avoiding, its route while
+    /// returning), as in [`predicted_altitude`].
+    pub stop: Option<Real>,
 }
 
 /// The UAVs whose altitude matters for k's flight-level change: those that are, or will be
@@ -77,6 +84,9 @@ pub fn level_constraints(
                 .is_ok()
                 .then(|| committed_level(&flights[j]))
                 .flatten(),
+            pos: traffic.pos[j],
+            vel: traffic.vel[j],
+            stop: committed_level(&flights[j]),
         });
     });
     out.sort_unstable_by_key(|c| c.uav);
@@ -274,6 +284,9 @@ impl Surroundings {
         t: Real,
         params: &Params,
     ) -> Option<PlannedCommand> {
+        if timed(params) {
+            return self.plan_in_time(uav, sense, t, params);
+        }
         let constraints = &self.constraints;
         let z_k = uav.pos.z;
         let target_z = match params.cn.target {
@@ -322,6 +335,224 @@ impl Surroundings {
     }
 }
 
+/// Whether the default target and rate rules are in force: the plan is then made in time
+/// ([`Surroundings::plan`]).
+fn timed(params: &Params) -> bool {
+    params.cn.target == TargetRule::All && params.cn.rate == RateRule::Ladder
+}
+
+/// A vertical profile of the key UAV: level until `delay`, then at `rate` toward `target`,
+/// level there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Profile {
+    z0: Real,
+    target: Real,
+    rate: Real,
+    delay: Real,
+}
+
+impl Profile {
+    /// When the climb or descent ends (s from now).
+    fn arrival(&self) -> Real {
+        self.delay + (self.target - self.z0).abs() / self.rate
+    }
+
+    /// The altitude `t` seconds from now.
+    fn z(&self, t: Real) -> Real {
+        let dz = self.target - self.z0;
+        let moved = (self.rate * (t - self.delay).max(0.0)).min(dz.abs());
+        self.z0 + dz.signum() * moved
+    }
+}
+
+impl LevelConstraint {
+    /// Its predicted altitude `t` seconds from now ([`predicted_altitude`] on the stored
+    /// state).
+    fn z(&self, t: Real) -> Real {
+        let linear = self.pos.z + self.vel.z * t;
+        match self.stop {
+            Some(level)
+                if (level - self.pos.z) * self.vel.z >= 0.0
+                    && (linear - self.pos.z).abs() > (level - self.pos.z).abs() =>
+            {
+                level
+            }
+            _ => linear,
+        }
+    }
+
+    /// When it levels off at its committed level (s from now), if it does.
+    fn levels_at(&self) -> Option<Real> {
+        let level = self.stop?;
+        let dz = level - self.pos.z;
+        (self.vel.z.abs() > 1e-9 && dz * self.vel.z > 0.0).then(|| dz / self.vel.z)
+    }
+}
+
+impl Surroundings {
+    /// The plan for sense `sense` made in time (the default target and rate rules): the
+    /// nearest level in that sense that keeps m·S of vertical distance from every constraining
+    /// UAV during the time it is horizontally close to k, flown at the gentlest rate of the
+    /// ladder that does so, starting now or, when a UAV still beside k blocks the way, a few
+    /// seconds later (the command is then to hold the level until the way is open). A UAV
+    /// that passes k before k reaches its level, or arrives after k has passed it, does not
+    /// push the target: only the levels met while close count. When no level is clean, the
+    /// profile that cuts least deep into a protected zone.
+    ///
+    /// The windows of horizontal proximity are found at both of k's horizontal speeds, level
+    /// and during the climb or descent (v·cos φ), and joined.
+    ///
+    /// # Complexity
+    /// O(l·d·r·m) for l candidate levels (two per constraint), d start times, r rates and m
+    /// constraints; the search stops at the first clean profile.
+    fn plan_in_time(
+        &self,
+        uav: &Flight,
+        sense: Sense,
+        t: Real,
+        params: &Params,
+    ) -> Option<PlannedCommand> {
+        let s = sense.sign();
+        let z_k = uav.pos.z;
+        let gap = params.margin * params.separation_m;
+        let band = params.min_altitude_m..=params.max_altitude_m;
+        let mut levels: Vec<Real> = self
+            .constraints
+            .iter()
+            .flat_map(|c| [c.lo - gap, c.hi + gap])
+            .chain(std::iter::once(z_k + s * gap))
+            .filter(|z| s * (z - z_k) > LEVEL_TIE_M && band.contains(z))
+            .collect();
+        if let Some(z) = target_altitude_unwalled(z_k, sense, &self.constraints, params) {
+            levels.push(z);
+        }
+        if levels.is_empty() {
+            return None;
+        }
+        levels.sort_by(|a, b| (a - z_k).abs().total_cmp(&(b - z_k).abs()));
+        levels.dedup_by(|a, b| (*a - *b).abs() < 0.5);
+        let max_rate = (uav.speed * params.pitch_max_rad.sin()).max(Real::MIN_POSITIVE);
+        let t_cpa = self.intruder.map_or(0.0, |(_, g)| g.cpa.t_cpa);
+        let mut best: Option<(Real, Profile)> = None;
+        'search: for &target in &levels {
+            let spec_rate = ((target - z_k).abs() / t_cpa.max(params.step_s))
+                .clamp(1e-3_f64.min(max_rate), max_rate);
+            for delay in START_DELAYS_S {
+                for rate in std::iter::once(spec_rate).chain(
+                    RATE_LADDER
+                        .iter()
+                        .map(|f| f * max_rate)
+                        .filter(|&r| r > spec_rate),
+                ) {
+                    let p = Profile {
+                        z0: z_k,
+                        target,
+                        rate,
+                        delay,
+                    };
+                    let v = self.profile_violation(uav, &p, gap, params);
+                    if best.is_none_or(|(bv, _)| v < bv - 1e-9) {
+                        best = Some((v, p));
+                    }
+                    if v <= 0.0 {
+                        break 'search;
+                    }
+                }
+            }
+        }
+        let (violation, p) = best?;
+        let command = VerticalCommand {
+            sense,
+            target_z: if p.delay > 0.0 { z_k } else { p.target },
+            rate_mps: p.rate,
+            intruder: self.intruder.map(|(j, _)| j),
+            issued_at: t,
+        };
+        Some(PlannedCommand {
+            command,
+            reachable: violation <= 0.0,
+            crossing: self.constraints.iter().any(|c| crosses(z_k, p.target, c)),
+            violation_m: violation,
+        })
+    }
+
+    /// How deep (m) profile `p` of the key UAV `uav` cuts into the protected zone of the worst
+    /// constraining UAV: m·S less the smallest vertical distance while the two are
+    /// horizontally within the protected radius; 0 when it never does.
+    fn profile_violation(&self, uav: &Flight, p: &Profile, gap: Real, params: &Params) -> Real {
+        let radius = params.dmod_m.max(params.separation_m) * params.margin;
+        let horizon = params.t_net();
+        let moving = (p.target - p.z0).abs() > LEVEL_TIE_M;
+        let vh = (uav.speed * uav.speed - p.rate * p.rate).max(0.0).sqrt();
+        let (sh, ch) = uav.heading.sin_cos();
+        let flat = |x: Vec3| Vec3::new(x.x, x.y, 0.0);
+        let mut worst: Real = 0.0;
+        for c in &self.constraints {
+            let r = flat(c.pos - uav.pos);
+            let window = |speed: Real| {
+                interval_within(
+                    r,
+                    flat(c.vel) - Vec3::new(ch * speed, sh * speed, 0.0),
+                    radius,
+                    horizon,
+                )
+            };
+            let level = window(uav.speed);
+            let during = if moving { window(vh) } else { None };
+            let (t_in, t_out) = match (level, during) {
+                (Some(a), Some(b)) => (a.0.min(b.0), a.1.max(b.1)),
+                (Some(a), None) | (None, Some(a)) => a,
+                (None, None) => continue,
+            };
+            let mut times = [
+                t_in,
+                t_out,
+                p.delay,
+                p.arrival(),
+                c.levels_at().unwrap_or(t_in),
+            ];
+            for x in &mut times {
+                *x = x.clamp(t_in, t_out);
+            }
+            times.sort_by(Real::total_cmp);
+            let mut min_d = Real::INFINITY;
+            let mut last: Option<Real> = None;
+            for &at in &times {
+                let d = p.z(at) - c.z(at);
+                if last.is_some_and(|l| l * d < 0.0) {
+                    min_d = 0.0;
+                }
+                min_d = min_d.min(d.abs());
+                last = Some(d);
+            }
+            worst = worst.max(gap - min_d);
+        }
+        worst
+    }
+}
+
+/// [`target_altitude`] without the closing wall: the level past every constraint in the
+/// sense, within the band.
+fn target_altitude_unwalled(
+    z_k: Real,
+    sense: Sense,
+    constraints: &[LevelConstraint],
+    params: &Params,
+) -> Option<Real> {
+    let mut open: Vec<LevelConstraint> = constraints.to_vec();
+    for c in &mut open {
+        c.t_in = c.t_in.max(Real::MIN_POSITIVE);
+    }
+    target_altitude(z_k, sense, &open, params)
+}
+
+/// Start times (s from now) the plan in time tries: a UAV beside k may block a level change
+/// that is open a few seconds later.
+const START_DELAYS_S: [Real; 3] = [0.0, 2.0, 5.0];
+
+/// The faster rates the plan tries, as fractions of the top vertical speed v·sin φ_max.
+const RATE_LADDER: [Real; 5] = [0.125, 0.25, 0.5, 0.75, 1.0];
+
 impl Surroundings {
     /// Levelling off where the key UAV `uav` is now, as a planned command: the third option
     /// beside climb and descend when neither can be flown cleanly. Its sense is that of the
@@ -331,7 +562,17 @@ impl Surroundings {
         let z_k = uav.pos.z;
         let gap = params.margin * params.separation_m;
         let rate = (uav.speed * params.pitch_max_rad.sin()).max(Real::MIN_POSITIVE);
-        let violation = path_violation(z_k, z_k, rate, &self.constraints, gap);
+        let violation = if timed(params) {
+            let level = Profile {
+                z0: z_k,
+                target: z_k,
+                rate,
+                delay: 0.0,
+            };
+            self.profile_violation(uav, &level, gap, params)
+        } else {
+            path_violation(z_k, z_k, rate, &self.constraints, gap)
+        };
         let sense = match uav.command.filter(|_| uav.mode != Mode::Cruise) {
             Some(c) => c.sense,
             None if uav.velocity().z > 0.0 => Sense::Climb,
@@ -380,4 +621,98 @@ pub fn commanded_velocity(
         .asin()
         .clamp(-params.pitch_max_rad, params.pitch_max_rad);
     velocity_of(uav.speed, uav.heading, pitch)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    /// Key UAV 0 at 600 m flies east; UAV 1, 40 m above and beside it, is leaving to the north
+    /// (out of the protected radius in about 2.5 s); UAV 2, 20 m below, comes head-on and is
+    /// close from about 13 s on.
+    fn beside_and_head_on(with_beside: bool) -> (Vec<Flight>, Traffic, ThreatNetwork, Params) {
+        let p = Params::default();
+        let mut flights = vec![
+            Flight::new(
+                Vec3::new(0.0, 0.0, 600.0),
+                Vec3::new(3000.0, 0.0, 600.0),
+                10.0,
+                &p,
+            ),
+            Flight::new(
+                Vec3::new(300.0, 0.0, 580.0),
+                Vec3::new(-3000.0, 0.0, 580.0),
+                10.0,
+                &p,
+            ),
+        ];
+        if with_beside {
+            flights.push(Flight::new(
+                Vec3::new(10.0, 5.0, 640.0),
+                Vec3::new(10.0, 3000.0, 640.0),
+                10.0,
+                &p,
+            ));
+        }
+        let traffic = Traffic::from_flights(&flights);
+        let network = ThreatNetwork::build(&traffic, &p);
+        (flights, traffic, network, p)
+    }
+
+    /// The wall rule closes the climb (the UAV above is beside k now); the plan in time sees
+    /// that it leaves before k would reach its level and climbs a little later instead: it
+    /// holds now, with the climb as its sense, and is clean.
+    #[test]
+    fn a_uav_leaving_k_delays_the_climb_instead_of_closing_it() {
+        let (flights, traffic, network, p) = beside_and_head_on(true);
+        let around = Surroundings::of(&traffic, &network, &flights, 0, &p);
+        assert_eq!(around.constraints.len(), 2, "{:?}", around.constraints);
+        assert_eq!(
+            target_altitude(600.0, Sense::Climb, &around.constraints, &p),
+            None
+        );
+        let climb = around.plan(&flights[0], Sense::Climb, 0.0, &p).unwrap();
+        assert!(climb.reachable, "{climb:?}");
+        assert_eq!(climb.command.sense, Sense::Climb);
+        assert_eq!(climb.command.target_z, 600.0, "holds until the way is open");
+        // Without the UAV beside it, the climb starts now, to the level that clears the
+        // head-on intruder by m·S.
+        let (flights, traffic, network, p) = beside_and_head_on(false);
+        let around = Surroundings::of(&traffic, &network, &flights, 0, &p);
+        let climb = around.plan(&flights[0], Sense::Climb, 0.0, &p).unwrap();
+        assert!(climb.reachable, "{climb:?}");
+        let gap = p.margin * p.separation_m;
+        assert!(
+            (climb.command.target_z - (580.0 + gap)).abs() < 1e-9,
+            "{climb:?}"
+        );
+    }
+
+    /// A level passed only while the other UAV is far away does not count: against a UAV
+    /// that is close only from 13 s on, a clean descent is one that is below its level by
+    /// m·S by then.
+    #[test]
+    fn the_plan_in_time_clears_the_intruder_by_the_time_it_is_close() {
+        let (flights, traffic, network, p) = beside_and_head_on(false);
+        let around = Surroundings::of(&traffic, &network, &flights, 0, &p);
+        let down = around.plan(&flights[0], Sense::Descend, 0.0, &p).unwrap();
+        assert!(down.reachable, "{down:?}");
+        let c = &around.constraints[0];
+        let profile = Profile {
+            z0: 600.0,
+            target: down.command.target_z,
+            rate: down.command.rate_mps,
+            delay: 0.0,
+        };
+        let gap = p.margin * p.separation_m;
+        assert!(
+            c.z(c.t_in) - profile.z(c.t_in) >= gap - 1e-9,
+            "{down:?} {c:?}"
+        );
+        assert_eq!(
+            around.profile_violation(&flights[0], &profile, gap, &p),
+            0.0
+        );
+    }
 }
