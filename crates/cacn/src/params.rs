@@ -150,6 +150,35 @@ impl CnOptions {
     }
 }
 
+/// How a decision allows for the uncertainty its picture declares
+/// ([`crate::picture::Uncertainty`]): every switch off, the default, takes the picture as exact
+/// and current (the paper's assumption), whatever it declares. `[params.harden]` in a
+/// scenario file; `cacn batch --harden`. The robustness curves that measure each switch are in
+/// docs/robustness.md.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Harden {
+    /// Latency compensation: every track is predicted forward by the picture's age, straight
+    /// at its velocity, a climb or descent stopping at its commanded level; a command given
+    /// less than the age ago, not yet seen flown, is predicted flown.
+    pub extrapolate: bool,
+    /// Buffers: DMOD, ZTHR and S widened by 2√2·σ of the position error (a 2σ bound on each
+    /// axis of a pair's relative position, both tracks in error), for detection (eq. 8), the
+    /// network (eq. 9) and the manoeuvre targets (eq. 19).
+    pub buffer: bool,
+    /// Lead: T_TA (and T_net) lengthened by the vehicles' response time, and by the picture's
+    /// age when it is not extrapolated, so that alerts come that much earlier; and a command
+    /// given less than the response time ago is predicted flown, not taken for level flight.
+    pub lead: bool,
+}
+
+impl Harden {
+    /// Whether every switch is off (the paper's decision).
+    pub fn is_off(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// Every tunable constant of a run. Units are SI; angles in radians.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -190,6 +219,10 @@ pub struct Params {
     pub edge_rule: EdgeRule,
     /// The switches of the complex-network resolver (`[params.cn]`).
     pub cn: CnOptions,
+    /// How a decision allows for its picture's declared uncertainty (`[params.harden]`);
+    /// off by default, and then not written.
+    #[serde(skip_serializing_if = "Harden::is_off")]
+    pub harden: Harden,
 }
 
 impl Default for Params {
@@ -213,6 +246,7 @@ impl Default for Params {
             rtf_radius_m: None,
             edge_rule: EdgeRule::default(),
             cn: CnOptions::default(),
+            harden: Harden::default(),
         }
     }
 }

@@ -195,3 +195,65 @@ fn the_draws_are_pinned() {
     let z = Stream::new(1, Model::Gust, "UAV1").step(3).gaussian_pair();
     assert!(z.0.is_finite() && z.1.is_finite());
 }
+
+#[test]
+fn hardening_allows_only_for_what_the_picture_declares() {
+    let all = cacn::params::Harden {
+        extrapolate: true,
+        buffer: true,
+        lead: true,
+    };
+    // The ideal picture declares nothing: hardening changes nothing.
+    let mut s = crowd(4);
+    s.params.harden = all;
+    assert!(fingerprint(&fly(&s, "contraction")) == fingerprint(&fly(&crowd(4), "contraction")));
+    // Each switch acts on the uncertainty it is for, and a hardened run reruns to the bit.
+    let cases = [
+        (
+            "extrapolate",
+            Disturbance {
+                latency_s: 2.0,
+                ..Disturbance::default()
+            },
+        ),
+        (
+            "buffer",
+            Disturbance {
+                position_noise_m: 5.0,
+                ..Disturbance::default()
+            },
+        ),
+        (
+            "lead",
+            Disturbance {
+                command_delay_s: 5.0,
+                ..Disturbance::default()
+            },
+        ),
+    ];
+    for (switch, d) in cases {
+        let mut s = crowd(4);
+        s.disturbance = d;
+        let plain = fingerprint(&fly(&s, "contraction"));
+        s.params.harden = cacn::params::Harden {
+            extrapolate: switch == "extrapolate",
+            buffer: switch == "buffer",
+            lead: switch == "lead",
+        };
+        let hardened = fingerprint(&fly(&s, "contraction"));
+        assert!(hardened != plain, "{switch} changed nothing");
+        assert!(
+            hardened == fingerprint(&fly(&s, "contraction")),
+            "{switch}: a rerun differs"
+        );
+        // A switch for another uncertainty changes nothing.
+        s.params.harden = cacn::params::Harden {
+            extrapolate: switch != "extrapolate",
+            buffer: false,
+            lead: false,
+        };
+        if switch != "extrapolate" {
+            assert!(fingerprint(&fly(&s, "contraction")) == plain, "{switch}");
+        }
+    }
+}

@@ -141,6 +141,12 @@ pub struct RunArgs {
     /// scenario's `[disturbance]` table, `wind_mps` as a wind from the west of that speed.
     #[arg(long, value_name = "KEY=V1,V2,...")]
     pub sweep: Vec<cacn::experiment::Sweep>,
+    /// Let every method allow for the picture's declared uncertainty (`[params.harden]`,
+    /// comma-separated): `extrapolate` (tracks predicted to now), `buffer` (DMOD, ZTHR and S
+    /// widened with the position error), `lead` (T_TA lengthened by the response time), or
+    /// `all`. Off by default: the picture is taken as exact.
+    #[arg(long, value_delimiter = ',', value_parser = ["extrapolate", "buffer", "lead", "all"])]
+    pub harden: Vec<String>,
     /// Rules of the CN resolver (for every method; `METHOD:paper` in --methods runs a method
     /// under the paper preset beside them).
     #[command(flatten)]
@@ -249,6 +255,12 @@ impl RunArgs {
         };
         let mut params = cacn::Params::default();
         params.cn = self.cn.apply(params.cn);
+        for h in &self.harden {
+            let all = h == "all";
+            params.harden.extrapolate |= all || h == "extrapolate";
+            params.harden.buffer |= all || h == "buffer";
+            params.harden.lead |= all || h == "lead";
+        }
         let spec = BatchSpec {
             params,
             family,

@@ -158,10 +158,30 @@ impl Track {
     }
 }
 
+/// What a host declares of its picture's errors and of its vehicles' response, for a decision
+/// that allows for them ([`crate::params::Harden`]). All zero, the default: the picture is
+/// exact and current and commands are followed at once, the paper's assumption.
+///
+/// A declaration is the host's knowledge of its sensors and vehicles (a sensor's stated
+/// accuracy and latency, a pilot's response time), never the truth of one track.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Uncertainty {
+    /// σ of the error of each coordinate of a track's position (m).
+    pub position_sigma_m: Real,
+    /// σ of the error of each component of a track's velocity (m/s).
+    pub velocity_sigma_mps: Real,
+    /// Age of the tracks (s): each shows its vehicle as it was this long ago.
+    pub age_s: Real,
+    /// Time from a command to the vehicle starting to follow it (s).
+    pub response_s: Real,
+}
+
 /// The airspace at one time, as the algorithms see it: one entry per track, by index.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Picture {
     t: Real,
+    /// What the host declares of the picture's errors; kept by [`Picture::clear`].
+    pub(crate) uncertainty: Uncertainty,
     /// Positions, velocities and commanded levels, in arrays for detection.
     pub(crate) traffic: Traffic,
     /// Each track's flight model: its intent and how it is predicted to fly the step.
@@ -179,7 +199,19 @@ impl Picture {
         }
     }
 
-    /// Empties the picture for time `t_s`, keeping its buffers.
+    /// Declares the picture's errors and the vehicles' response ([`Uncertainty`]); the
+    /// declaration stands for every later picture of this value until declared again.
+    pub fn declare(&mut self, uncertainty: Uncertainty) {
+        self.uncertainty = uncertainty;
+    }
+
+    /// What the host declared of the picture's errors (zero unless declared).
+    pub fn uncertainty(&self) -> Uncertainty {
+        self.uncertainty
+    }
+
+    /// Empties the picture for time `t_s`, keeping its buffers (and its declared
+    /// [`Uncertainty`]).
     pub fn clear(&mut self, t_s: Real) {
         self.t = t_s;
         self.traffic.pos.clear();

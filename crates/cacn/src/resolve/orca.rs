@@ -275,9 +275,15 @@ impl Resolver for OrcaResolver {
             let uav = &ctx.flights[k];
             let z = uav.pos.z;
             let max_rate = uav.speed * p.pitch_max_rad.sin();
+            // A track the picture shows outside the floor and ceiling (a noisy picture) is
+            // sent back inside at the largest rate, never further out.
             let hard = (
-                (-max_rate).max((p.min_altitude_m - z) / p.step_s),
-                max_rate.min((p.max_altitude_m - z) / p.step_s),
+                (-max_rate)
+                    .max((p.min_altitude_m - z) / p.step_s)
+                    .min(max_rate),
+                max_rate
+                    .min((p.max_altitude_m - z) / p.step_s)
+                    .max(-max_rate),
             );
             let current = ctx.traffic.vel[k].z;
             if uav.mode == Mode::Avoid && satisfies(&constraints, current) {

@@ -41,6 +41,16 @@ pub fn json_schema() -> Value {
     let weight =
         |description: &str| json!({"type": "number", "minimum": 0, "description": description});
     // Built apart: one literal for the whole schema exceeds the macro recursion limit.
+    let harden = json!({
+        "type": "object",
+        "additionalProperties": false,
+        "description": "How a decision allows for the uncertainty the picture declares (a disturbed run declares its [disturbance]); every switch off by default.",
+        "properties": {
+            "extrapolate": {"type": "boolean", "description": "Predict every track forward by the picture's age (latency compensation). Default false."},
+            "buffer": {"type": "boolean", "description": "Widen DMOD, ZTHR and S by 2*sqrt(2)*sigma of the position error. Default false."},
+            "lead": {"type": "boolean", "description": "Lengthen T_TA by the vehicles' response time (and the picture's age when not extrapolated). Default false."},
+        },
+    });
     let cn = json!({
         "type": "object",
         "additionalProperties": false,
@@ -167,6 +177,7 @@ pub fn json_schema() -> Value {
                         "description": "Which pairs become edges of the threat network. Default lookahead.",
                     },
                     "cn": cn,
+                    "harden": harden,
                 },
             },
             "disturbance": disturbance,
@@ -230,7 +241,16 @@ mod tests {
         let props = schema["properties"]["params"]["properties"]
             .as_object()
             .unwrap();
-        let Value::Object(params) = serde_json::to_value(Params::default()).unwrap() else {
+        // Every switch on, so that the table written only when on is checked too.
+        let every = Params {
+            harden: crate::params::Harden {
+                extrapolate: true,
+                buffer: true,
+                lead: true,
+            },
+            ..Params::default()
+        };
+        let Value::Object(params) = serde_json::to_value(every).unwrap() else {
             panic!("params serialise as an object");
         };
         for (key, value) in &params {

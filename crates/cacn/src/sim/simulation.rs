@@ -65,6 +65,9 @@ pub struct Simulation<'a> {
     monitor: SeparationMonitor,
     /// The handles of the picture's tracks of this step (track k is `ids[k]`).
     ids: Vec<TrackId>,
+    /// The parameters of this step's decision when they differ from the flight's: widened
+    /// for the picture's declared uncertainty (`params.harden`, [`crate::step::allow_for`]).
+    decision_params: Option<Params>,
 }
 
 impl std::fmt::Debug for Simulation<'_> {
@@ -125,6 +128,7 @@ impl<'a> Simulation<'a> {
             phase,
             monitor: SeparationMonitor::new(params.separation_m),
             ids: Vec::new(),
+            decision_params: None,
         }
     }
 
@@ -176,7 +180,12 @@ impl<'a> Simulation<'a> {
             .observe(&self.fleet, self.t, self.params, &mut self.picture);
         self.ids.clear();
         self.ids.extend_from_slice(self.picture.ids());
-        let network = crate::step::detect(&self.picture, self.params, self.phase);
+        self.decision_params = match crate::step::allow_for(&mut self.picture, self.params) {
+            std::borrow::Cow::Borrowed(_) => None,
+            std::borrow::Cow::Owned(p) => Some(p),
+        };
+        let params = self.decision_params.as_ref().unwrap_or(self.params);
+        let network = crate::step::detect(&self.picture, params, self.phase);
         Step {
             network,
             decision: Decision::default(),
@@ -186,8 +195,9 @@ impl<'a> Simulation<'a> {
     /// Resolution: returning UAVs that run into an alert hold their level, then `resolver`
     /// commands key UAVs; the plant applies the commands.
     pub fn resolve(&mut self, step: &mut Step, resolver: &mut dyn Resolver) {
+        let params = self.decision_params.as_ref().unwrap_or(self.params);
         step.decision =
-            crate::step::resolve(&mut self.picture, &mut step.network, self.params, resolver);
+            crate::step::resolve(&mut self.picture, &mut step.network, params, resolver);
         self.apply(&step.decision.commands);
     }
 
@@ -196,10 +206,11 @@ impl<'a> Simulation<'a> {
     /// them.
     pub fn returns(&mut self, step: &mut Step) {
         let from = step.decision.commands.len();
+        let params = self.decision_params.as_ref().unwrap_or(self.params);
         crate::step::returns(
             &mut self.picture,
             &mut step.network,
-            self.params,
+            params,
             &mut step.decision,
         );
         let returns = step.decision.commands[from..].to_vec();

@@ -23,8 +23,10 @@
 //! assert!(decision.commands.iter().any(|(_, c)| matches!(c, Command::Vertical(_))));
 //! ```
 
+mod harden;
 mod returns;
 
+pub use harden::allow_for;
 pub use returns::may_return;
 
 use crate::math::Real;
@@ -62,8 +64,12 @@ pub fn detect(picture: &Picture, params: &Params, phase: BroadPhase) -> ThreatNe
 }
 
 /// Detection, [`resolve`] and [`returns`]: the whole decision of one step over `picture`, which
-/// ends as the predicted picture (every command of the step applied to its prediction).
+/// ends as the predicted picture (every command of the step applied to its prediction). With
+/// `params.harden`, the picture is first prepared and the thresholds widened for its declared
+/// uncertainty ([`allow_for`]).
 pub fn decide(picture: &mut Picture, params: &Params, resolver: &mut dyn Resolver) -> Decision {
+    let params = allow_for(picture, params);
+    let params = &*params;
     let mut network = detect(picture, params, BroadPhase::Grid);
     let mut decision = resolve(picture, &mut network, params, resolver);
     returns(picture, &mut network, params, &mut decision);

@@ -23,7 +23,7 @@ use super::{Fleet, Plant, Sensor};
 use crate::disturbance::Disturbance;
 use crate::math::{Real, Vec3};
 use crate::params::Params;
-use crate::picture::{Command, Mode, Picture, Track, TrackId};
+use crate::picture::{Command, Mode, Picture, Track, TrackId, Uncertainty};
 use crate::scenario::Scenario;
 
 /// What the sensor and the plant of a disturbed run share.
@@ -80,6 +80,14 @@ impl Sensor for DisturbedSensor {
     fn observe(&mut self, fleet: &Fleet, t: Real, params: &Params, picture: &mut Picture) {
         let s = &mut *self.0.borrow_mut();
         picture.clear(t);
+        // What this host knows of its sensor and its vehicles, for a decision that allows
+        // for it (params.harden); the errors drawn are never shown.
+        picture.declare(Uncertainty {
+            position_sigma_m: s.d.position_noise_m,
+            velocity_sigma_mps: s.d.velocity_noise_mps,
+            age_s: s.d.latency_s,
+            response_s: s.d.command_delay_s,
+        });
         let windy = s.vehicles.windy();
         let truth: Vec<Option<(Vec3, Vec3)>> = fleet
             .uavs()
