@@ -593,6 +593,66 @@ impl Surroundings {
     }
 }
 
+impl Surroundings {
+    /// The smallest 3-D distance (m) the key UAV `uav` is predicted to come to any constraining
+    /// UAV within `horizon` seconds when it flies `cmd`: k climbs or descends at the command's
+    /// rate to its target and levels off there (horizontal speed v·cos φ while it does, v
+    /// after), every other UAV flies its own intent (its vertical speed, stopped at the level
+    /// it is committed to). Infinite when nobody comes horizontally close.
+    ///
+    /// This is the check of a command against every UAV whose path it meets, network
+    /// neighbour or not: a command that clears its intruder but climbs into a third UAV shows
+    /// here as a small distance.
+    ///
+    /// # Complexity
+    /// O(m·w/δ) for m constraints, windows of w seconds and samples δ = 0.5 s apart.
+    pub fn predicted_miss(&self, uav: &Flight, cmd: &VerticalCommand, horizon: Real) -> Real {
+        let dz = cmd.target_z - uav.pos.z;
+        let rate = cmd.rate_mps.clamp(1e-9, uav.speed);
+        let t_level = dz.abs() / rate;
+        let vh_moving = (uav.speed * uav.speed - rate * rate).max(0.0).sqrt();
+        let (sh, ch) = uav.heading.sin_cos();
+        let at_k = |t: Real| {
+            let moving = t.min(t_level);
+            let d = vh_moving * moving + uav.speed * (t - moving);
+            Vec3::new(
+                uav.pos.x + ch * d,
+                uav.pos.y + sh * d,
+                uav.pos.z + dz.signum() * rate * moving,
+            )
+        };
+        let mut miss = Real::INFINITY;
+        for c in &self.constraints {
+            let from = (c.t_in - MISS_PAD_S).max(0.0);
+            let to = (c.t_out + MISS_PAD_S).min(horizon);
+            let mut t = from;
+            while t <= to {
+                let linear = c.pos.z + c.vel.z * t;
+                let z = match c.stop {
+                    Some(level)
+                        if (level - c.pos.z) * c.vel.z >= 0.0
+                            && (linear - c.pos.z).abs() > (level - c.pos.z).abs() =>
+                    {
+                        level
+                    }
+                    _ => linear,
+                };
+                let p_j = Vec3::new(c.pos.x + c.vel.x * t, c.pos.y + c.vel.y * t, z);
+                miss = miss.min((p_j - at_k(t)).length());
+                t += MISS_STEP_S;
+            }
+        }
+        miss
+    }
+}
+
+/// Seconds added before and after a constraint's window in [`Surroundings::predicted_miss`]:
+/// the window is found at k's speed now, which a climb or descent lowers.
+const MISS_PAD_S: Real = 3.0;
+
+/// Sampling interval (s) of [`Surroundings::predicted_miss`].
+const MISS_STEP_S: Real = 0.5;
+
 /// The vertical command for UAV `k` with sense `s` against its most urgent intruder
 /// ([`Surroundings::plan`] of [`Surroundings::of`]).
 ///
@@ -714,5 +774,32 @@ mod tests {
             around.profile_violation(&flights[0], &profile, gap, &p),
             0.0
         );
+    }
+
+    /// The check against every UAV whose path a command meets: climbing at the top rate toward
+    /// the UAV 40 m above and beside k passes closer to it than holding does.
+    #[test]
+    fn the_predicted_miss_sees_a_climb_into_the_uav_beside() {
+        let (flights, traffic, network, p) = beside_and_head_on(true);
+        let around = Surroundings::of(&traffic, &network, &flights, 0, &p);
+        let climb = VerticalCommand {
+            sense: Sense::Climb,
+            target_z: 700.0,
+            rate_mps: 10.0 * p.pitch_max_rad.sin(),
+            intruder: Some(1),
+            issued_at: 0.0,
+        };
+        let hold = VerticalCommand {
+            target_z: 600.0,
+            ..climb
+        };
+        let horizon = 10.0;
+        let (up, level) = (
+            around.predicted_miss(&flights[0], &climb, horizon),
+            around.predicted_miss(&flights[0], &hold, horizon),
+        );
+        assert!(level >= p.separation_m && up < level - 4.0, "{up} {level}");
+        // Over 20 s the head-on intruder 20 m below comes within the separation of the hold.
+        assert!(around.predicted_miss(&flights[0], &hold, 20.0) < p.separation_m);
     }
 }
