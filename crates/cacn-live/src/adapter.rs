@@ -30,20 +30,10 @@ pub enum Phase {
     Return,
 }
 
-/// A vertical advisory in the local frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Advisory {
-    /// Climb or descend.
-    pub sense: Sense,
-    /// Target level z (m, local frame).
-    pub target_z: Real,
-    /// Largest vertical speed to reach it (m/s, positive).
-    pub rate_mps: Real,
-    /// Index (in this tick's tracks) of the intruder it was computed against.
-    pub intruder: Option<usize>,
-    /// Service time at which it was issued (s).
-    pub issued_at: Real,
-}
+/// A vertical advisory in the local frame: the library's vertical command itself (sense,
+/// target level, rate, intruder index in this tick's tracks, service time of issue), kept by
+/// the service between ticks and handed back.
+pub type Advisory = VerticalCommand;
 
 /// One track of a tick, as the decision sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -233,7 +223,7 @@ fn flight_of(tr: &TrackIn, params: &Params) -> Flight {
         let mode = Mode::from(tr.phase);
         if mode != Mode::Cruise {
             flight.mode = mode;
-            flight.command = Some(a.into());
+            flight.command = Some(a);
             flight.plan_step(params);
         }
     }
@@ -261,10 +251,7 @@ fn track_out(flight: &Flight, tr: &TrackIn, params: &Params) -> TrackOut {
     let phase = Phase::from(flight.mode);
     TrackOut {
         phase,
-        advisory: (phase != Phase::Cruise)
-            .then_some(flight.command)
-            .flatten()
-            .map(Advisory::from),
+        advisory: (phase != Phase::Cruise).then_some(flight.command).flatten(),
         vz_mps: flight.velocity().z,
         reversals: flight.reversals,
     }
@@ -288,32 +275,6 @@ impl From<Phase> for Mode {
             Phase::Cruise => Mode::Cruise,
             Phase::Avoid => Mode::Avoid,
             Phase::Return => Mode::Return,
-        }
-    }
-}
-
-/// The advisory is the library's vertical command, field for field: the service keeps it
-/// between ticks and hands it back.
-impl From<VerticalCommand> for Advisory {
-    fn from(c: VerticalCommand) -> Self {
-        Advisory {
-            sense: c.sense,
-            target_z: c.target_z,
-            rate_mps: c.rate_mps,
-            intruder: c.intruder,
-            issued_at: c.issued_at,
-        }
-    }
-}
-
-impl From<Advisory> for VerticalCommand {
-    fn from(a: Advisory) -> Self {
-        VerticalCommand {
-            sense: a.sense,
-            target_z: a.target_z,
-            rate_mps: a.rate_mps,
-            intruder: a.intruder,
-            issued_at: a.issued_at,
         }
     }
 }

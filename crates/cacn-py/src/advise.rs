@@ -9,7 +9,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{from_py, to_py};
+use crate::convert::{overlay_params, to_py};
 use crate::errors::{bad_input, scenario_error};
 use crate::picture::{PyCommand, lib_command};
 
@@ -51,18 +51,7 @@ impl PyAdvisor {
             resolver_by_name(method, seed).map_err(|e| bad_input(format!("method: {e}")))?;
         let mut value = serde_json::to_value(cacn::Params::default())
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        if let Some(params) = params {
-            for (k, v) in params.iter() {
-                let key: String = k.extract()?;
-                let given = from_py(&v, &format!("params.{key}"))?;
-                match (value.get_mut(&key), given) {
-                    (Some(serde_json::Value::Object(old)), serde_json::Value::Object(new)) => {
-                        old.extend(new)
-                    }
-                    (_, given) => value[&key] = given,
-                }
-            }
-        }
+        overlay_params(&mut value, params)?;
         let origin = "Advisor parameters";
         let mut params: cacn::Params = serde_json::from_value(value).map_err(|e| {
             scenario_error(

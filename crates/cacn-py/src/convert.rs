@@ -97,3 +97,26 @@ pub fn from_py(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
 pub fn vec3<'py>(py: Python<'py>, v: cacn::math::Vec3) -> PyResult<Bound<'py, PyTuple>> {
     PyTuple::new(py, [v.x, v.y, v.z])
 }
+
+/// Keyword parameters laid over parameters as JSON (`value`, the `[params]` table): a key
+/// holding a table (`cn={...}`) updates that table key by key, any other key is replaced.
+/// The caller deserialises and validates the result, as a scenario file's `[params]` is.
+pub fn overlay_params(
+    value: &mut serde_json::Value,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<()> {
+    let Some(params) = params else {
+        return Ok(());
+    };
+    for (k, v) in params.iter() {
+        let key: String = k.extract()?;
+        let given = from_py(&v, &format!("params.{key}"))?;
+        match (value.get_mut(&key), given) {
+            (Some(serde_json::Value::Object(old)), serde_json::Value::Object(new)) => {
+                old.extend(new);
+            }
+            (_, given) => value[&key] = given,
+        }
+    }
+    Ok(())
+}

@@ -197,7 +197,7 @@ pub fn generate(
             num("altitude_m", &mut o.altitude_m);
         }
     }
-    let wanted = expected_count(&g);
+    let wanted = g.uav_count();
     if wanted == 0 || wanted > MAX_UAVS {
         return Err(format!(
             "the {family} scenario would hold {wanted} UAVs; give between 1 and {MAX_UAVS}"
@@ -236,19 +236,4 @@ fn refused(key: &str, family: Family, allowed: &[&str]) -> String {
             allowed.join(", ")
         }
     )
-}
-
-/// The number of UAVs the generator is asked for (saturating).
-fn expected_count(g: &Generator) -> usize {
-    match g {
-        Generator::HeadOn(_)
-        | Generator::Crossing(_)
-        | Generator::Overtake(_)
-        | Generator::ClimbThrough(_) => 2,
-        Generator::Circle(o) => o.n,
-        Generator::RandomCircle(o) => o.n,
-        Generator::RandomAirspace(o) => o.n,
-        Generator::Streams(o) => o.flows.saturating_mul(o.per_flow),
-        Generator::Grid(o) => o.rows.saturating_add(o.cols),
-    }
 }

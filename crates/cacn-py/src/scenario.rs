@@ -7,7 +7,7 @@ use cacn::scenario::{Format, Problem, ScenarioError as LibScenarioError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{from_py, to_py, vec3};
+use crate::convert::{overlay_params, to_py, vec3};
 use crate::errors::{CacnError, bad_input, scenario_error};
 
 /// A scenario: the UAVs of a run, their routes and the parameters (immutable; `with_params`
@@ -105,20 +105,7 @@ impl PyScenario {
         let mut value = serde_json::to_value(&self.scenario.params)
             .map_err(|e| CacnError::new_err(e.to_string()))?;
         let origin = format!("{} (with_params)", self.scenario.display_name());
-        if let Some(params) = params {
-            for (k, v) in params.iter() {
-                let key: String = k.extract()?;
-                let given = from_py(&v, &format!("params.{key}"))?;
-                match (value.get_mut(&key), given) {
-                    (Some(serde_json::Value::Object(old)), serde_json::Value::Object(new)) => {
-                        old.extend(new);
-                    }
-                    (_, given) => {
-                        value[&key] = given;
-                    }
-                }
-            }
-        }
+        overlay_params(&mut value, params)?;
         let params: cacn::Params = serde_json::from_value(value).map_err(|e| {
             scenario_error(
                 py,
