@@ -176,6 +176,14 @@ impl Flight {
             }
             _ => self.nominal_vz(to_goal, dist_h),
         };
+        // Slow enough near the floor and the ceiling to level off on them within the
+        // pitch-rate limit: the band is never overshot, so pitch_for's last resort (the band
+        // before the rate limit) stays unused.
+        let braking = self.braking(params) * params.pitch_max_rad.cos();
+        let desired_vz = desired_vz.clamp(
+            -discrete_stop_rate(self.pos.z - params.min_altitude_m, dt, braking),
+            discrete_stop_rate(params.max_altitude_m - self.pos.z, dt, braking),
+        );
         let pitch = self.pitch_for(desired_vz, params);
         self.pitch = pitch;
     }
@@ -218,7 +226,9 @@ impl Flight {
             .max(2.0 * err.abs() / to_goal)
     }
 
-    /// The vertical deceleration the pitch-rate limit allows (m/s²), v·Δφ_max.
+    /// The vertical deceleration the pitch-rate limit allows (m/s²), v·Δφ_max. (Within the
+    /// pitch bound ż = v·sin φ changes by at least v·cos φ_max·Δφ per step: the guard of the
+    /// floor and ceiling uses that.)
     fn braking(&self, params: &Params) -> Real {
         self.speed * params.pitch_rate_max_rad_s
     }
@@ -276,6 +286,19 @@ fn approach_rate(err: Real, rate: Real, dt: Real, braking: Real) -> Real {
         * (err.abs() / dt)
             .min(rate)
             .min((2.0 * braking * err.abs()).sqrt())
+}
+
+/// The largest vertical speed toward a wall `room` metres away from which the UAV still
+/// levels off before it, the pitch changing once per step of `dt` by at most what `braking`
+/// (m/s²) allows: stopping from ż in decrements of braking·dt covers about ż²/(2·braking) +
+/// ż·dt/2, half a step more than the continuous bound of [`approach_rate`].
+fn discrete_stop_rate(room: Real, dt: Real, braking: Real) -> Real {
+    if !braking.is_finite() {
+        return Real::INFINITY;
+    }
+    let room = room.max(0.0);
+    let half_step = 0.5 * braking * dt;
+    (2.0 * braking * room + half_step * half_step).sqrt() - half_step
 }
 
 /// What [`Flight::command`] did.
