@@ -51,6 +51,19 @@ fn overtaking_is_resolved() {
     assert_resolved(&overtake(200.0, 5.0, 10.0, 100.0));
 }
 
+/// A slow overtake begun with the pair already horizontally inside the planning radius (gaps
+/// of 40 and 42 m against 1.1 · 35 m) and an airliner's slow pitch response: the key UAV is
+/// re-planned at every step while the alert lasts, and its climb must keep a rate that leaves
+/// the protected zone, not slow down to (z* − z_k)/t_cpa with the closest approach far off.
+#[test]
+fn a_slow_overtake_begun_close_is_resolved() {
+    for (gap, fast, pitch_rate) in [(40.0, 6.0, 0.05), (42.0, 7.0, 0.1)] {
+        let mut s = overtake(gap, 5.0, fast, 100.0);
+        s.params.pitch_rate_max_rad_s = pitch_rate;
+        assert_resolved(&s);
+    }
+}
+
 #[test]
 fn climbing_through_is_resolved() {
     assert_resolved(&climb_through(1000.0, 150.0, 100.0));
@@ -172,8 +185,9 @@ fn pitch_bound_rate_limit_and_floor_hold_for_the_cn_methods() {
                         let dp = (b.pitch - a.pitch).abs();
                         assert!(
                             dp <= s.params.pitch_step_max() + 1e-12,
-                            "{m}: pitch step {dp} at t={}",
-                            b.t
+                            "{m}: pitch step {dp} at t={} {} {a:?} {b:?}",
+                            b.t,
+                            s.display_name()
                         );
                     }
                 }

@@ -433,7 +433,7 @@ impl Surroundings {
         levels.dedup_by(|a, b| (*a - *b).abs() < 0.5);
         let max_rate = (uav.speed * params.pitch_max_rad.sin()).max(Real::MIN_POSITIVE);
         let t_cpa = self.intruder.map_or(0.0, |(_, g)| g.cpa.t_cpa);
-        let mut best: Option<(Real, Profile)> = None;
+        let mut best: Option<(Cut, Profile)> = None;
         'search: for &target in &levels {
             let spec_rate = ((target - z_k).abs() / t_cpa.max(params.step_s))
                 .clamp(1e-3_f64.min(max_rate), max_rate);
@@ -450,17 +450,18 @@ impl Surroundings {
                         rate,
                         delay,
                     };
-                    let v = self.profile_violation(uav, &p, gap, params);
-                    if best.is_none_or(|(bv, _)| v < bv - 1e-9) {
-                        best = Some((v, p));
+                    let cut = self.profile_cut(uav, &p, gap, params);
+                    if best.is_none_or(|(b, _)| cut.less_than(&b)) {
+                        best = Some((cut, p));
                     }
-                    if v <= 0.0 {
+                    if cut.depth <= 0.0 {
                         break 'search;
                     }
                 }
             }
         }
-        let (violation, p) = best?;
+        let (cut, p) = best?;
+        let violation = cut.depth;
         let command = VerticalCommand {
             sense,
             target_z: if p.delay > 0.0 { z_k } else { p.target },
@@ -480,6 +481,17 @@ impl Surroundings {
     /// constraining UAV: m·S less the smallest vertical distance while the two are
     /// horizontally within the protected radius; 0 when it never does.
     fn profile_violation(&self, uav: &Flight, p: &Profile, gap: Real, params: &Params) -> Real {
+        self.profile_cut(uav, p, gap, params).depth
+    }
+
+    /// [`Surroundings::profile_violation`] with how long the profile cuts in: the seconds,
+    /// summed over the constraining UAVs, during which k is within m·S vertically of one while
+    /// horizontally within the protected radius of it.
+    ///
+    /// The duration matters when the other UAV is already horizontally close: k's level now
+    /// then sets the depth of every profile alike, and only the time spent inside tells a
+    /// climb that leaves the zone at once from one that lingers.
+    fn profile_cut(&self, uav: &Flight, p: &Profile, gap: Real, params: &Params) -> Cut {
         let radius = params.dmod_m.max(params.separation_m) * params.margin;
         let horizon = params.t_net();
         let moving = (p.target - p.z0).abs() > LEVEL_TIE_M;
@@ -487,6 +499,7 @@ impl Surroundings {
         let (sh, ch) = uav.heading.sin_cos();
         let flat = |x: Vec3| Vec3::new(x.x, x.y, 0.0);
         let mut worst: Real = 0.0;
+        let mut seconds: Real = 0.0;
         for c in &self.constraints {
             let r = flat(c.pos - uav.pos);
             let window = |speed: Real| {
@@ -516,19 +529,58 @@ impl Surroundings {
             }
             times.sort_by(Real::total_cmp);
             let mut min_d = Real::INFINITY;
-            let mut last: Option<Real> = None;
+            let mut last: Option<(Real, Real)> = None;
             for &at in &times {
                 let d = p.z(at) - c.z(at);
-                if last.is_some_and(|l| l * d < 0.0) {
-                    min_d = 0.0;
+                if let Some((t0, d0)) = last {
+                    if d0 * d < 0.0 {
+                        min_d = 0.0;
+                    }
+                    seconds += time_within(d0, d, at - t0, gap);
                 }
                 min_d = min_d.min(d.abs());
-                last = Some(d);
+                last = Some((at, d));
             }
             worst = worst.max(gap - min_d);
         }
-        worst
+        Cut {
+            depth: worst,
+            seconds,
+        }
     }
+}
+
+/// How far a profile of the key UAV cuts into the protected zones it meets
+/// ([`Surroundings::profile_cut`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cut {
+    /// m·S less the smallest vertical distance to the worst constraining UAV (m); ≤ 0 clean.
+    depth: Real,
+    /// Seconds within m·S vertically of a constraining UAV while horizontally close to it.
+    seconds: Real,
+}
+
+impl Cut {
+    /// The order of the search: less deep first; among equally deep cuts, the shorter.
+    fn less_than(&self, other: &Cut) -> bool {
+        self.depth < other.depth - 1e-9
+            || (self.depth <= other.depth + 1e-9 && self.seconds < other.seconds - 1e-6)
+    }
+}
+
+/// The time (s) within an interval of `span` seconds during which a vertical distance going
+/// linearly from `d0` to `d1` is less than `gap` in magnitude.
+fn time_within(d0: Real, d1: Real, span: Real, gap: Real) -> Real {
+    if span <= 0.0 {
+        return 0.0;
+    }
+    let slope = d1 - d0;
+    if slope.abs() < 1e-12 {
+        return if d0.abs() < gap { span } else { 0.0 };
+    }
+    let (a, b) = ((-gap - d0) / slope, (gap - d0) / slope);
+    let (lo, hi) = (a.min(b).clamp(0.0, 1.0), a.max(b).clamp(0.0, 1.0));
+    (hi - lo) * span
 }
 
 /// [`target_altitude`] without the closing wall: the level past every constraint in the
@@ -774,6 +826,19 @@ mod tests {
             around.profile_violation(&flights[0], &profile, gap, &p),
             0.0
         );
+    }
+
+    /// The time inside ±gap of a linear vertical distance: all of it, none, and the part
+    /// between the crossings of the band's edges.
+    #[test]
+    fn time_within_the_band_of_a_linear_distance() {
+        assert_eq!(time_within(5.0, 5.0, 4.0, 10.0), 4.0);
+        assert_eq!(time_within(20.0, 30.0, 4.0, 10.0), 0.0);
+        // From -20 to 20 over 4 s: inside from -10 to 10, half the span.
+        assert!((time_within(-20.0, 20.0, 4.0, 10.0) - 2.0).abs() < 1e-12);
+        // From 0 to 40 over 8 s: inside until 10, a quarter.
+        assert!((time_within(0.0, 40.0, 8.0, 10.0) - 2.0).abs() < 1e-12);
+        assert_eq!(time_within(0.0, 40.0, 0.0, 10.0), 0.0);
     }
 
     /// The check against every UAV whose path a command meets: climbing at the top rate toward
