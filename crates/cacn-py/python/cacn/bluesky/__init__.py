@@ -127,7 +127,14 @@ def fly(
 def _fly_here(scenario: Path, reso: str, workdir: Path, duration_s: float) -> Dict:
     """The flight itself, in this process: BlueSky headless (detached sim), stepped at its
     ``simdt``; every step, every pair's horizontal and vertical distance. A loss of
-    separation is BlueSky's: closer than the protected radius and half-height at once."""
+    separation is BlueSky's: closer than the protected radius and half-height at once.
+
+    Returns a dict: ``conflict_pairs`` (pairs BlueSky ever had in conflict), ``los_pairs``,
+    ``min_ratio`` and ``closest`` (the least max(h/R, v/H) of any pair, below 1 a loss, with its
+    ``h_m``, ``v_m`` and time), ``pairs`` (the same per pair, with ``los``), ``min_h_m`` (the
+    closest horizontal approach), ``min_v_inside_m`` (the least vertical distance of a pair
+    while horizontally inside the radius; ``None`` if none ever is) and
+    ``max_altitude_change_m``."""
     import time
 
     import numpy as np
@@ -155,6 +162,10 @@ def _fly_here(scenario: Path, reso: str, workdir: Path, duration_s: float) -> Di
     conflicts = set()
     start_alt: Dict[str, float] = {}
     max_dev = 0.0
+    # The closest horizontal approach of any pair, and the least vertical distance of a pair
+    # while horizontally inside the protected radius (None if no pair ever is).
+    min_h = None
+    min_v_inside = None
     clock = time.perf_counter()
     steps = 0
     while True:
@@ -180,6 +191,13 @@ def _fly_here(scenario: Path, reso: str, workdir: Path, duration_s: float) -> Di
             rpz = np.maximum.outer(np.asarray(traf.cd.rpz), np.asarray(traf.cd.rpz))
             hpz = np.maximum.outer(np.asarray(traf.cd.hpz), np.asarray(traf.cd.hpz))
             ratio = np.maximum(h / rpz, v / hpz)
+            upper = np.triu_indices(n, 1)
+            hh, vv = h[upper], v[upper]
+            min_h = float(hh.min()) if min_h is None else min(min_h, float(hh.min()))
+            inside = hh < rpz[upper]
+            if inside.any():
+                vin = float(vv[inside].min())
+                min_v_inside = vin if min_v_inside is None else min(min_v_inside, vin)
             for i in range(n):
                 for j in range(i + 1, n):
                     key = tuple(sorted((traf.id[i], traf.id[j])))
@@ -208,6 +226,11 @@ def _fly_here(scenario: Path, reso: str, workdir: Path, duration_s: float) -> Di
         "los_pairs": sorted("-".join(p) for p in los),
         "min_ratio": None if worst is None else worst["ratio"],
         "closest": worst,
+        "pairs": {
+            "-".join(k): {"los": k in los, **v} for k, v in sorted(pairs_min.items())
+        },
+        "min_h_m": min_h,
+        "min_v_inside_m": min_v_inside,
         "max_altitude_change_m": max_dev,
     }
 
@@ -216,24 +239,33 @@ def compare(
     scenarios: Sequence[Union[str, "os.PathLike[str]"]],
     resos: Iterable[str] = ("MVP", "CACN"),
     duration_s: float = 900.0,
+    jobs: int = 1,
 ) -> List[Dict]:
-    """:func:`fly` for every scenario and method: one result per (scenario, method)."""
-    return [fly(s, r, duration_s=duration_s) for s in scenarios for r in resos]
+    """:func:`fly` for every scenario and method: one result per (scenario, method), in that
+    order; ``jobs`` flights at a time (each is a process of its own)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    todo = [(s, r) for s in scenarios for r in resos]
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        return list(pool.map(lambda sr: fly(sr[0], sr[1], duration_s=duration_s), todo))
 
 
 def table(results: Sequence[Dict]) -> str:
     """The results of :func:`compare` as a Markdown table."""
     head = (
         "| scenario | RESO | aircraft | conflict pairs | LoS pairs | min max(h/R, v/H) "
-        "| closest h (m) | its v (m) | max altitude change (m) |\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n"
+        "| closest h (m) | its v (m) | min h (m) | min v inside R (m) "
+        "| max altitude change (m) |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     )
     rows = []
     for r in results:
         c = r["closest"] or {}
+        v_in = r.get("min_v_inside_m")
         rows.append(
             f"| {r['scenario']} | {r['reso']} | {r['aircraft']} | {r['conflict_pairs']} "
             f"| {len(r['los_pairs'])} | {r['min_ratio']:.3f} | {c.get('h_m', 0):.0f} "
-            f"| {c.get('v_m', 0):.0f} | {r['max_altitude_change_m']:.0f} |"
+            f"| {c.get('v_m', 0):.0f} | {r.get('min_h_m') or 0:.0f} "
+            f"| {'–' if v_in is None else f'{v_in:.0f}'} | {r['max_altitude_change_m']:.0f} |"
         )
     return head + "\n".join(rows) + "\n"

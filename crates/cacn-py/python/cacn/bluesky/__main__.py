@@ -32,6 +32,7 @@ def main(argv=None) -> int:
     p.add_argument("--reso", nargs="+", default=["MVP", "CACN"])
     p.add_argument("--duration-s", type=float, default=900.0)
     p.add_argument("--json", action="store_true", help="print the results as JSON")
+    p.add_argument("--jobs", type=int, default=1, help="flights at a time (default 1)")
     args = parser.parse_args(argv)
 
     if args.command == "install":
@@ -50,7 +51,7 @@ def main(argv=None) -> int:
         result = _fly_here(args.scenario, args.reso, args.workdir, args.duration_s)
         print(json.dumps(result) if args.json else json.dumps(result, indent=2))
         return 0
-    results = compare(args.scenarios, args.reso, args.duration_s)
+    results = compare(args.scenarios, args.reso, args.duration_s, jobs=args.jobs)
     print(json.dumps(results, indent=2) if args.json else table(results), end="")
     return 0
 

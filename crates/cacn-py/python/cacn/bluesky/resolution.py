@@ -21,8 +21,12 @@ method maps BlueSky's traffic into a cacn picture and asks a :class:`cacn.Adviso
   pitch-rate limit to BlueSky's vertical acceleration (300 ft/min per second), both within the
   range cacn accepts (at least 0.01 rad: for an aircraft faster than 152 m/s the limit is
   then a little above BlueSky's acceleration).
-- **Commands.** BlueSky flies the new altitude at the new vertical speed (capped by each
-  aircraft's ``perf.vsmax``); heading and speed stay the autopilot's (``hdgactive`` and
+- **Commands.** BlueSky flies the new altitude at the new vertical speed, capped by each
+  aircraft's ``perf.vsmax``; a command at the method's fastest rate (its pitch bound, set by the
+  slowest climber) is flown at the aircraft's own ``perf.vsmax``: the method asked for the
+  fastest climb or descent, and an aircraft that can change level faster than the fleet's
+  slowest does so (on a slow overtake begun close, the last metres of vertical separation come
+  from the faster climber). Heading and speed stay the autopilot's (``hdgactive`` and
   ``tasactive`` are off). A track the method tells to return, and every aircraft BlueSky
   releases past its CPA, flies back to its selected altitude under its autopilot.
 """
@@ -76,6 +80,16 @@ def picture_params(conf, ownship) -> dict:
         min_altitude_m=0.0,
         max_altitude_m=max(10_000.0, top + 1000.0),
     )
+
+
+def flown_rate(rate_mps: float, speed_mps: float, vsmax_mps: float, params: dict) -> float:
+    """The vertical speed an aircraft flies for a command of ``rate_mps``: as asked, within its
+    ``perf.vsmax``; the method's fastest rate (``speed · sin(pitch_max_rad)``, within 0.1 %) at
+    ``perf.vsmax`` itself."""
+    if not 0.0 < vsmax_mps < 1e5:  # a performance model without a climb limit
+        return rate_mps
+    fastest = speed_mps * np.sin(params["pitch_max_rad"])
+    return vsmax_mps if rate_mps >= 0.999 * fastest else min(rate_mps, vsmax_mps)
 
 
 class CACN(ConflictResolution):
@@ -158,11 +172,13 @@ class CACN(ConflictResolution):
         # Aircraft BlueSky released past their CPA go back to their level.
         released = (self.cmd_sense != 0) & ~np.asarray(self.active, dtype=bool)
         self.returning[released] = True
-        advice = self.advisor(picture_params(conf, ownship)).decide(bs.sim.simt, self.tracks(ownship))
+        params = picture_params(conf, ownship)
+        advice = self.advisor(params).decide(bs.sim.simt, self.tracks(ownship))
+        speed = np.sqrt(np.asarray(ownship.gs) ** 2 + np.asarray(ownship.vs) ** 2)
         for k, c in advice.commands:
             self.cmd_sense[k] = 1 if c.sense == "climb" else -1
             self.cmd_alt[k] = c.target_z
-            self.cmd_rate[k] = min(c.rate_mps, float(ownship.perf.vsmax[k]))
+            self.cmd_rate[k] = flown_rate(c.rate_mps, float(speed[k]), float(ownship.perf.vsmax[k]), params)
             self.cmd_issued[k] = c.issued_at
             self.cmd_intruder[k] = -1 if c.intruder is None else c.intruder
             self.returning[k] = False
