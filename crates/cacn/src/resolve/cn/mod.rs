@@ -287,8 +287,10 @@ fn safest(ctx: &Decide<'_>, around: &Surroundings, chosen: VerticalCommand) -> V
 
 /// How far ahead (s) [`safest`] checks a command: later predictions are overtaken by the
 /// commands of the coming steps. Measured on the acceptance batch (seed 11), runs losing
-/// separation were 16 of 400 checking 50 s ahead, 15 at 30 s, 10 at 25 s and at 20 s.
-const CHECK_HORIZON_S: Real = 25.0;
+/// separation were 16 of 400 checking 50 s ahead, 15 at 30 s, 10 at 25 s and at 20 s; with
+/// the profiles ordered by time inside the zones, over that batch and three more of 900 runs
+/// (seeds 3, 5, 7; 24-48 UAVs, three CN methods), 88 of 3,100 at 15 s, 81 at 20 s, 86 at 25 s.
+const CHECK_HORIZON_S: Real = 20.0;
 
 /// Sense reversals allowed per UAV per encounter (TCAS allows one).
 const MAX_REVERSALS: u32 = 1;
