@@ -15,7 +15,6 @@ mod batch;
 mod convert;
 mod detect;
 mod errors;
-mod generate;
 mod picture;
 mod run;
 mod scenario;

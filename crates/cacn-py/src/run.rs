@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use cacn::output::{Provenance, TRAJECTORY_HEADER, event_json, summary_json, track_deg};
-use cacn::params::{CnOptions, CollisionSpaceRule, LoopRule, RateRule, SenseRule, TargetRule};
+use cacn::params::{CnOptions, CnSwitches};
 use cacn::resolve::resolver_by_name;
 use cacn::sim::RunResult;
 use numpy::PyArray1;
@@ -146,55 +146,30 @@ impl PyRun {
     }
 }
 
-/// The CN switches given as keywords, applied to `base` as the CLI's flags are: `preset`
-/// first (`"paper"` or `"default"`), then each switch.
+/// The CN switches given as keywords, applied to `base` as the CLI's flags are (the library's
+/// `CnSwitches`): `preset` first (`"paper"` or `"default"`), then each switch.
 pub fn switches(base: CnOptions, kw: Option<&Bound<'_, PyDict>>) -> PyResult<CnOptions> {
-    fn parse<T: serde::de::DeserializeOwned>(key: &str, v: &Bound<'_, PyAny>) -> PyResult<T> {
-        let s: String = v
-            .extract()
-            .map_err(|_| bad_input(format!("{key}: expected a string")))?;
-        serde_json::from_value(serde_json::Value::String(s.clone()))
-            .map_err(|e| bad_input(format!("{key}: {s:?}: {e}")))
-    }
     let Some(kw) = kw else {
         return Ok(base);
     };
-    let mut o = base;
+    let mut given = CnSwitches::default();
     if let Some(p) = kw.get_item("preset")? {
         let p: String = p.extract()?;
-        o = match p.as_str() {
-            "paper" => CnOptions {
-                space_max: base.space_max,
-                ..CnOptions::paper()
-            },
-            "default" => CnOptions {
-                space_max: base.space_max,
-                ..CnOptions::default()
-            },
-            _ => {
-                return Err(bad_input(format!(
-                    "preset: {p:?} is neither \"paper\" nor \"default\""
-                )));
-            }
-        };
+        given.set("preset", &p).map_err(bad_input)?;
     }
     for (k, v) in kw.iter() {
         let key: String = k.extract()?;
-        match key.as_str() {
-            "preset" => {}
-            "collision_space" => o.collision_space = parse::<CollisionSpaceRule>(&key, &v)?,
-            "loop" | "loop_rule" => o.loop_rule = parse::<LoopRule>(&key, &v)?,
-            "sense_rule" => o.sense_rule = parse::<SenseRule>(&key, &v)?,
-            "target" => o.target = parse::<TargetRule>(&key, &v)?,
-            "rate" => o.rate = parse::<RateRule>(&key, &v)?,
-            other => {
-                return Err(bad_input(format!(
-                    "{other}: not a switch of the CN resolver (preset, collision_space, loop, \
-                     sense_rule, target, rate)"
-                )));
-            }
+        if key == "preset" {
+            continue;
         }
+        CnSwitches::check_name(&key).map_err(bad_input)?;
+        let value: String = v
+            .extract()
+            .map_err(|_| bad_input(format!("{key}: expected a string")))?;
+        given.set(&key, &value).map_err(bad_input)?;
     }
+    let mut o = base;
+    given.apply(&mut o);
     Ok(o)
 }
 

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use cacn::generate::{Family, Generator, OptionKind, OptionValue, option_kind};
 use cacn::output::Provenance;
 use cacn::scenario::{Format, Problem, ScenarioError as LibScenarioError};
 use pyo3::prelude::*;
@@ -184,7 +185,8 @@ pub fn loads(py: Python<'_>, text: &str, format: &str, name: &str) -> PyResult<P
 /// A scenario of a standard family (`cacn generate`): `n` UAVs where the family has a count,
 /// `seed` (params.seed, and the draw of the random families), and the family's options by
 /// the CLI's names with `_` for `-` (`distance_m`, `angle_deg`, `band_m=(500, 800)`,
-/// `goal_jitter_deg`, `density`…). An option the family does not take is an error.
+/// `goal_jitter_deg`, `density`…). An option the family does not take is an error. The rules
+/// are the library's (`Generator::with_options`), shared with `cacn generate`.
 #[pyfunction]
 #[pyo3(signature = (family, n = None, seed = None, **options))]
 pub fn generate(
@@ -194,29 +196,36 @@ pub fn generate(
     seed: Option<u64>,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyScenario> {
-    let mut given = Vec::new();
+    let family: Family = family.parse().map_err(bad_input)?;
+    let mut given: Vec<(String, OptionValue)> = Vec::new();
+    if let Some(n) = n {
+        given.push(("n".to_owned(), OptionValue::Count(n)));
+    }
     if let Some(options) = options {
         for (k, v) in options.iter() {
             let key: String = k.extract()?;
-            let value = if key == "band_m" {
-                let (lo, hi): (f64, f64) = v
-                    .extract()
-                    .map_err(|_| bad_input("band_m: expected a pair (LOW, HIGH) of numbers (m)"))?;
-                crate::generate::OptionValue::Band(lo, hi)
-            } else if crate::generate::is_count(&key) {
-                crate::generate::OptionValue::Count(
+            let value = match option_kind(&key) {
+                Some(OptionKind::Band) => {
+                    let (lo, hi): (f64, f64) = v.extract().map_err(|_| {
+                        bad_input(format!("{key}: expected a pair (LOW, HIGH) of numbers (m)"))
+                    })?;
+                    OptionValue::Band(lo, hi)
+                }
+                Some(OptionKind::Count) => OptionValue::Count(
                     v.extract()
                         .map_err(|_| bad_input(format!("{key}: expected a whole number ≥ 0")))?,
-                )
-            } else {
-                crate::generate::OptionValue::Number(
+                ),
+                _ => OptionValue::Number(
                     v.extract()
                         .map_err(|_| bad_input(format!("{key}: expected a number")))?,
-                )
+                ),
             };
             given.push((key, value));
         }
     }
-    let scenario = crate::generate::generate(family, n, seed, &given).map_err(bad_input)?;
+    let given: Vec<(&str, OptionValue)> = given.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    let scenario = Generator::with_options(family, &given)
+        .and_then(|g| g.generate(seed.unwrap_or(1)))
+        .map_err(|e| bad_input(e.message(|name| name.replace('-', "_"))))?;
     PyScenario::built(py, scenario)
 }

@@ -150,6 +150,163 @@ impl CnOptions {
     }
 }
 
+/// A switch's value by its name in scenario files (`[params.cn]`), so that a flag, a Python
+/// keyword and a file spell it alike; the error is serde's (`unknown variant ..., expected ...`).
+fn by_name<T: serde::de::DeserializeOwned>(s: &str) -> Result<T, String> {
+    serde_json::from_value(serde_json::Value::String(s.to_string())).map_err(|e| e.to_string())
+}
+
+macro_rules! from_name {
+    ($($t:ty),*) => {$(
+        impl std::str::FromStr for $t {
+            type Err = String;
+
+            /// The value by its name in `[params.cn]` (kebab-case).
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                by_name(s)
+            }
+        }
+    )*};
+}
+
+from_name!(
+    CollisionSpaceRule,
+    LoopRule,
+    SenseRule,
+    TargetRule,
+    RateRule
+);
+
+/// Every CN switch at once: the safe method's defaults, or the paper's literal reading
+/// (`--preset`, `preset=` in Python).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CnPreset {
+    /// [`CnOptions::default`].
+    Default,
+    /// [`CnOptions::paper`].
+    Paper,
+}
+
+impl std::str::FromStr for CnPreset {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "paper" => Ok(CnPreset::Paper),
+            "default" => Ok(CnPreset::Default),
+            _ => Err(format!("{s:?} is neither \"paper\" nor \"default\"")),
+        }
+    }
+}
+
+impl CnOptions {
+    /// The switches of `preset`.
+    pub fn preset(preset: CnPreset) -> Self {
+        match preset {
+            CnPreset::Default => Self::default(),
+            CnPreset::Paper => Self::paper(),
+        }
+    }
+}
+
+/// The CN switches asked for on top of a scenario's `[params.cn]`: the flags of `run`,
+/// `demo`, `batch` and `bench`, the keywords of the Python package. One home, so that both
+/// apply them alike: the preset first, then each switch given, which overrides it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CnSwitches {
+    /// Every switch at once.
+    pub preset: Option<CnPreset>,
+    /// [`CnOptions::collision_space`].
+    pub collision_space: Option<CollisionSpaceRule>,
+    /// [`CnOptions::loop_rule`].
+    pub loop_rule: Option<LoopRule>,
+    /// [`CnOptions::sense_rule`].
+    pub sense_rule: Option<SenseRule>,
+    /// [`CnOptions::target`].
+    pub target: Option<TargetRule>,
+    /// [`CnOptions::rate`].
+    pub rate: Option<RateRule>,
+}
+
+impl CnSwitches {
+    /// The switches by name, as keys of `[params.cn]` (`preset` beside them).
+    pub const NAMES: [&'static str; 6] = [
+        "preset",
+        "collision_space",
+        "loop",
+        "sense_rule",
+        "target",
+        "rate",
+    ];
+
+    /// The switch called `name` (`-` may stand for `_`; `loop_rule` for `loop`), or `None`.
+    fn canonical(name: &str) -> Option<&'static str> {
+        let name = name.replace('-', "_");
+        let name = if name == "loop_rule" { "loop" } else { &name };
+        Self::NAMES.into_iter().find(|n| *n == name)
+    }
+
+    /// Whether `name` is a switch.
+    ///
+    /// # Errors
+    /// `NAME: not a switch of the CN resolver (...)`, listing them.
+    pub fn check_name(name: &str) -> Result<(), String> {
+        match Self::canonical(name) {
+            Some(_) => Ok(()),
+            None => Err(format!(
+                "{name}: not a switch of the CN resolver ({})",
+                Self::NAMES.join(", ")
+            )),
+        }
+    }
+
+    /// Sets switch `name` to the value named `value`.
+    ///
+    /// # Errors
+    /// A message naming the switch as given: not a switch, or not one of its values.
+    pub fn set(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let bad = |e: String| format!("{name}: {value:?}: {e}");
+        match Self::canonical(name) {
+            Some("preset") => {
+                self.preset = Some(value.parse().map_err(|e| format!("{name}: {e}"))?);
+            }
+            Some("collision_space") => self.collision_space = Some(value.parse().map_err(bad)?),
+            Some("loop") => self.loop_rule = Some(value.parse().map_err(bad)?),
+            Some("sense_rule") => self.sense_rule = Some(value.parse().map_err(bad)?),
+            Some("target") => self.target = Some(value.parse().map_err(bad)?),
+            Some(_) => self.rate = Some(value.parse().map_err(bad)?),
+            None => Self::check_name(name)?,
+        }
+        Ok(())
+    }
+
+    /// `options` with the preset, then each switch given. A preset keeps `space_max`: a
+    /// bound on the work, not a reading of the paper.
+    pub fn apply(&self, options: &mut CnOptions) {
+        if let Some(p) = self.preset {
+            *options = CnOptions {
+                space_max: options.space_max,
+                ..CnOptions::preset(p)
+            };
+        }
+        if let Some(v) = self.collision_space {
+            options.collision_space = v;
+        }
+        if let Some(v) = self.loop_rule {
+            options.loop_rule = v;
+        }
+        if let Some(v) = self.sense_rule {
+            options.sense_rule = v;
+        }
+        if let Some(v) = self.target {
+            options.target = v;
+        }
+        if let Some(v) = self.rate {
+            options.rate = v;
+        }
+    }
+}
+
 /// How a decision allows for the uncertainty its picture declares
 /// ([`crate::picture::Uncertainty`]): every switch off, the default, takes the picture as exact
 /// and current (the paper's assumption), whatever it declares. `[params.harden]` in a
@@ -265,5 +422,95 @@ impl Params {
     /// The largest pitch change allowed in one step (rad).
     pub fn pitch_step_max(&self) -> Real {
         self.pitch_rate_max_rad_s * self.step_s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn switch_values_parse_by_their_names_in_scenario_files() {
+        fn round_trip<T>(values: &[T])
+        where
+            T: Serialize + std::str::FromStr<Err = String> + PartialEq + std::fmt::Debug,
+        {
+            for v in values {
+                let name = serde_json::to_value(v).unwrap();
+                assert_eq!(name.as_str().unwrap().parse::<T>().as_ref(), Ok(v));
+            }
+        }
+        round_trip(&[CollisionSpaceRule::Local, CollisionSpaceRule::Component]);
+        round_trip(&[LoopRule::All, LoopRule::OnePerSpace]);
+        round_trip(&[SenseRule::Safety, SenseRule::Objective]);
+        round_trip(&[TargetRule::All, TargetRule::Intruder]);
+        round_trip(&[RateRule::Ladder, RateRule::Spec]);
+        let e = "spherical".parse::<CollisionSpaceRule>().unwrap_err();
+        assert!(e.contains("`local`") && e.contains("`component`"), "{e}");
+        assert_eq!("paper".parse(), Ok(CnPreset::Paper));
+        assert_eq!("default".parse(), Ok(CnPreset::Default));
+    }
+
+    #[test]
+    fn a_preset_applies_first_and_keeps_space_max_then_each_switch_overrides() {
+        let base = CnOptions {
+            space_max: 7,
+            ..CnOptions::default()
+        };
+        let mut o = base;
+        CnSwitches::default().apply(&mut o);
+        assert_eq!(o, base);
+        let mut s = CnSwitches::default();
+        s.set("rate", "ladder").unwrap();
+        s.set("preset", "paper").unwrap();
+        let mut o = base;
+        s.apply(&mut o);
+        assert_eq!(
+            o,
+            CnOptions {
+                space_max: 7,
+                rate: RateRule::Ladder,
+                ..CnOptions::paper()
+            }
+        );
+        s.preset = Some(CnPreset::Default);
+        let mut o = CnOptions::paper();
+        s.apply(&mut o);
+        assert_eq!(o, CnOptions::default());
+    }
+
+    #[test]
+    fn switches_are_set_by_name_and_refused_by_name() {
+        let mut s = CnSwitches::default();
+        s.set("collision-space", "component").unwrap();
+        s.set("loop_rule", "one-per-space").unwrap();
+        s.set("sense_rule", "objective").unwrap();
+        s.set("target", "intruder").unwrap();
+        assert_eq!(
+            s,
+            CnSwitches {
+                collision_space: Some(CollisionSpaceRule::Component),
+                loop_rule: Some(LoopRule::OnePerSpace),
+                sense_rule: Some(SenseRule::Objective),
+                target: Some(TargetRule::Intruder),
+                ..CnSwitches::default()
+            }
+        );
+        assert_eq!(
+            s.set("speed", "fast"),
+            Err("speed: not a switch of the CN resolver \
+                 (preset, collision_space, loop, sense_rule, target, rate)"
+                .to_owned())
+        );
+        assert_eq!(
+            s.set("preset", "literal"),
+            Err("preset: \"literal\" is neither \"paper\" nor \"default\"".to_owned())
+        );
+        let e = s.set("rate", "warp").unwrap_err();
+        assert!(
+            e.starts_with("rate: \"warp\": unknown variant `warp`"),
+            "{e}"
+        );
+        assert_eq!(s.rate, None);
     }
 }

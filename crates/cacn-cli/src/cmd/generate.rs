@@ -1,18 +1,15 @@
 //! `cacn generate FAMILY`: a scenario of a standard encounter family, as a scenario file.
 //!
-//! The families and their defaults are those of [`cacn::generate`] (see `docs/scenarios.md`);
-//! an option that the family does not have is an error, so that a typo does not give a
-//! scenario other than the one asked for.
+//! The families, their defaults and the rules of their options are those of
+//! [`cacn::generate`] (see `docs/scenarios.md`), which the Python package shares: an option
+//! that the family does not have is an error, so that a typo does not give a scenario other
+//! than the one asked for.
 
 use std::path::PathBuf;
 
-use cacn::generate::{Family, Generator};
+use cacn::generate::{Family, Generator, OptionError, OptionValue};
 
 use crate::error::CliError;
-
-/// The most UAVs a generated scenario may hold: what a scenario may hold, so that the file
-/// reads back (a guard against a mistyped count, checked before anything is allocated).
-const MAX_UAVS: usize = cacn::scenario::MAX_UAVS;
 
 /// Arguments of `cacn generate`.
 #[derive(clap::Args, Debug)]
@@ -120,82 +117,37 @@ pub struct Args {
     pub lead_m: Option<f64>,
 }
 
-/// The range of a numeric option: lengths within the horizontal extent of a scenario,
-/// altitudes within its altitude band, speeds within its speed range, angles within a turn
-/// (the goal jitter within half a turn), densities from one UAV per 1000 km² to one per
-/// 100 m². What passes may still make an invalid scenario, which is then reported as such.
-fn option_range(flag: &str) -> (f64, f64) {
-    use cacn::scenario::{ALTITUDE_RANGE_M, MAX_HORIZONTAL_M, SPEED_RANGE_MPS};
-    match flag {
-        "--altitude-m" | "--altitude-min-m" | "--altitude-max-m" | "--level-m" => ALTITUDE_RANGE_M,
-        "--slow-mps" | "--fast-mps" => SPEED_RANGE_MPS,
-        "--angle-deg" => (-360.0, 360.0),
-        "--jitter-deg" => (-180.0, 180.0),
-        "--density" => (0.001, 10_000.0),
-        _ => (-MAX_HORIZONTAL_M, MAX_HORIZONTAL_M),
-    }
-}
-
-/// The options each family takes, by flag name.
-fn accepted(family: Family) -> &'static [&'static str] {
-    match family {
-        Family::HeadOn => &["--distance-m", "--offset-m", "--altitude-m"],
-        Family::Crossing => &["--distance-m", "--angle-deg", "--altitude-m"],
-        Family::Overtake => &["--gap-m", "--slow-mps", "--fast-mps", "--altitude-m"],
-        Family::ClimbThrough => &["--distance-m", "--level-m", "--climb-m"],
-        Family::Circle => &["--n", "--radius-m", "--altitude-m"],
-        Family::RandomCircle => &["--n", "--radius-m", "--band-m", "--goal-jitter-deg"],
-        Family::RandomAirspace => &["--n", "--density", "--route-m", "--band-m"],
-        Family::Streams => &[
-            "--n",
-            "--flows",
-            "--angle-deg",
-            "--spacing-m",
-            "--distance-m",
-            "--altitude-m",
-            "--altitude-step-m",
-        ],
-        Family::Grid => &[
-            "--n",
-            "--rows",
-            "--cols",
-            "--spacing-m",
-            "--lead-m",
-            "--altitude-m",
-        ],
-    }
-}
-
 impl Args {
-    /// The family options that were given, by flag name, with their values when numbers.
-    fn given(&self) -> Vec<(&'static str, Option<f64>)> {
-        let f = |name, v: Option<f64>| v.map(|v| (name, Some(v)));
-        let u = |name, v: Option<usize>| v.map(|_| (name, None));
+    /// The family options that were given, by their names in [`cacn::generate`] (the flag
+    /// without `--`), in the order of the flags above: the library checks them in that order.
+    fn given(&self) -> Vec<(&'static str, OptionValue)> {
+        let f = |name, v: Option<f64>| v.map(|v| (name, OptionValue::Number(v)));
+        let u = |name, v: Option<usize>| v.map(|v| (name, OptionValue::Count(v)));
         [
-            u("--n", self.n),
-            f("--distance-m", self.distance_m),
-            f("--offset-m", self.offset_m),
-            f("--altitude-m", self.altitude_m),
-            f("--angle-deg", self.angle_deg),
-            f("--gap-m", self.gap_m),
-            f("--slow-mps", self.slow_mps),
-            f("--fast-mps", self.fast_mps),
-            f("--level-m", self.level_m),
-            f("--climb-m", self.climb_m),
-            f("--radius-m", self.radius_m),
-            // The old spellings of the band count as --band-m.
-            f("--band-m", self.band_m.map(|b| b.0)),
-            f("--band-m", self.altitude_min_m),
-            f("--band-m", self.altitude_max_m),
-            f("--goal-jitter-deg", self.jitter_deg),
-            f("--density", self.density),
-            f("--route-m", self.route_m),
-            u("--flows", self.flows),
-            f("--spacing-m", self.spacing_m),
-            f("--altitude-step-m", self.altitude_step_m),
-            u("--rows", self.rows),
-            u("--cols", self.cols),
-            f("--lead-m", self.lead_m),
+            u("n", self.n),
+            f("distance-m", self.distance_m),
+            f("offset-m", self.offset_m),
+            f("altitude-m", self.altitude_m),
+            f("angle-deg", self.angle_deg),
+            f("gap-m", self.gap_m),
+            f("slow-mps", self.slow_mps),
+            f("fast-mps", self.fast_mps),
+            f("level-m", self.level_m),
+            f("climb-m", self.climb_m),
+            f("radius-m", self.radius_m),
+            self.band_m
+                .map(|(lo, hi)| ("band-m", OptionValue::Band(lo, hi))),
+            f("altitude-min-m", self.altitude_min_m),
+            f("altitude-max-m", self.altitude_max_m),
+            f("goal-jitter-deg", self.jitter_deg),
+            f("density", self.density),
+            f("route-m", self.route_m),
+            u("flows", self.flows),
+            f("spacing-m", self.spacing_m),
+            f("altitude-step-m", self.altitude_step_m),
+            u("rows", self.rows),
+            u("cols", self.cols),
+            f("lead-m", self.lead_m),
         ]
         .into_iter()
         .flatten()
@@ -205,139 +157,13 @@ impl Args {
     /// The generator: the family's defaults with the options given, each checked.
     fn generator(&self) -> Result<Generator, CliError> {
         let family: Family = self.family.parse().map_err(CliError::input)?;
-        let allowed = accepted(family);
-        for (flag, value) in self.given() {
-            if !allowed.contains(&flag) {
-                return Err(CliError::input(format!(
-                    "{flag} does not apply to the {family} family (its options: {})",
-                    if allowed.is_empty() {
-                        "none".to_owned()
-                    } else {
-                        allowed.join(", ")
-                    }
-                )));
-            }
-            if let Some(v) = value {
-                if !v.is_finite() {
-                    return Err(CliError::input(format!(
-                        "{flag} must be a finite number, got {v}"
-                    )));
-                }
-                let (lo, hi) = option_range(flag);
-                if !(lo..=hi).contains(&v) {
-                    return Err(CliError::input(format!(
-                        "{flag} must be within [{lo}, {hi}], got {v}"
-                    )));
-                }
-            }
-        }
-        let positive = |flag: &str, v: Option<f64>| -> Result<(), CliError> {
-            match v {
-                Some(v) if v <= 0.0 => Err(CliError::input(format!("{flag} must be > 0, got {v}"))),
-                _ => Ok(()),
-            }
-        };
-        positive("--distance-m", self.distance_m)?;
-        positive("--radius-m", self.radius_m)?;
-        positive("--spacing-m", self.spacing_m)?;
-        positive("--density", self.density)?;
-        positive("--route-m", self.route_m)?;
-        positive("--slow-mps", self.slow_mps)?;
-        positive("--fast-mps", self.fast_mps)?;
-        positive("--lead-m", self.lead_m)?;
-        let mut g = Generator::default_for(family);
-        let set = |slot: &mut f64, v: Option<f64>| {
-            if let Some(v) = v {
-                *slot = v;
-            }
-        };
-        let band = |band: &mut (f64, f64)| -> Result<(), CliError> {
-            if let Some(b) = self.band_m {
-                *band = b;
-            }
-            set(&mut band.0, self.altitude_min_m);
-            set(&mut band.1, self.altitude_max_m);
-            if band.0 > band.1 {
-                return Err(CliError::input(format!(
-                    "--band-m: LOW ({}) must not exceed HIGH ({})",
-                    band.0, band.1
-                )));
-            }
-            Ok(())
-        };
-        let seed = self.seed.unwrap_or(1);
-        match &mut g {
-            Generator::HeadOn(o) => {
-                set(&mut o.distance_m, self.distance_m);
-                set(&mut o.offset_m, self.offset_m);
-                set(&mut o.altitude_m, self.altitude_m);
-            }
-            Generator::Crossing(o) => {
-                set(&mut o.distance_m, self.distance_m);
-                set(&mut o.angle_deg, self.angle_deg);
-                set(&mut o.altitude_m, self.altitude_m);
-            }
-            Generator::Overtake(o) => {
-                set(&mut o.gap_m, self.gap_m);
-                set(&mut o.slow_mps, self.slow_mps);
-                set(&mut o.fast_mps, self.fast_mps);
-                set(&mut o.altitude_m, self.altitude_m);
-            }
-            Generator::ClimbThrough(o) => {
-                set(&mut o.distance_m, self.distance_m);
-                set(&mut o.level_m, self.level_m);
-                set(&mut o.climb_m, self.climb_m);
-            }
-            Generator::Circle(o) => {
-                o.n = self.n.unwrap_or(o.n);
-                set(&mut o.radius_m, self.radius_m);
-                set(&mut o.altitude_m, self.altitude_m);
-            }
-            Generator::RandomCircle(o) => {
-                o.n = self.n.unwrap_or(o.n);
-                o.seed = seed;
-                set(&mut o.radius_m, self.radius_m);
-                band(&mut o.altitude_m)?;
-                if let Some(j) = self.jitter_deg {
-                    o.goal_jitter_rad = j.abs().to_radians();
-                }
-            }
-            Generator::RandomAirspace(o) => {
-                o.n = self.n.unwrap_or(o.n);
-                o.seed = seed;
-                set(&mut o.density_per_km2, self.density);
-                set(&mut o.route_m, self.route_m);
-                band(&mut o.altitude_m)?;
-            }
-            Generator::Streams(o) => {
-                o.per_flow = self.n.unwrap_or(o.per_flow);
-                o.flows = self.flows.unwrap_or(o.flows);
-                set(&mut o.angle_deg, self.angle_deg);
-                set(&mut o.spacing_m, self.spacing_m);
-                set(&mut o.distance_m, self.distance_m);
-                set(&mut o.altitude_m, self.altitude_m);
-                set(&mut o.altitude_step_m, self.altitude_step_m);
-            }
-            Generator::Grid(o) => {
-                if let Some(n) = self.n {
-                    o.rows = n;
-                    o.cols = n;
-                }
-                o.rows = self.rows.unwrap_or(o.rows);
-                o.cols = self.cols.unwrap_or(o.cols);
-                set(&mut o.spacing_m, self.spacing_m);
-                set(&mut o.lead_m, self.lead_m);
-                set(&mut o.altitude_m, self.altitude_m);
-            }
-        }
-        let count = g.uav_count();
-        if count == 0 || count > MAX_UAVS {
-            return Err(CliError::input(format!(
-                "the {family} scenario would hold {count} UAVs; give between 1 and {MAX_UAVS}"
-            )));
-        }
-        Ok(g)
+        Generator::with_options(family, &self.given()).map_err(option_error)
     }
+}
+
+/// A refused option as the command line names it.
+fn option_error(e: OptionError) -> CliError {
+    CliError::input(e.message(|name| format!("--{name}")))
 }
 
 impl Args {
@@ -352,30 +178,9 @@ impl Args {
 
 /// Generates the scenario, checks it and writes it.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let generator = args.generator()?;
-    let mut scenario = generator.build();
-    scenario.params.seed = args.seed.unwrap_or(scenario.params.seed);
-    let family = generator.family();
-    let wanted = generator.uav_count();
-    if scenario.uavs.len() < wanted {
-        return Err(CliError::input(format!(
-            "could place only {} of {wanted} UAVs at least 1.5 separations apart; \
-             {}",
-            scenario.uavs.len(),
-            if family == Family::RandomCircle {
-                "enlarge --radius-m or lower --n"
-            } else {
-                "lower --density or --n"
-            }
-        )));
-    }
-    let problems = scenario.validate();
-    if !problems.is_empty() {
-        let lines: Vec<String> = problems.iter().map(|p| format!("  {p}")).collect();
-        return Err(CliError::input(format!(
-            "these options make an invalid {family} scenario:\n{}",
-            lines.join("\n")
-        )));
-    }
+    let scenario = args
+        .generator()?
+        .generate(args.seed.unwrap_or(1))
+        .map_err(option_error)?;
     crate::cmd::common::write_scenario(&scenario, args.out.as_deref())
 }

@@ -22,12 +22,15 @@
 //!
 //! The families live one group to a file (the two-UAV encounters, the circles, random
 //! airspace, streams, the grid); this module holds their table, [`Family`] and [`Generator`],
-//! which `cacn generate` and the tests read.
+//! which `cacn generate` and the tests read. Their options by name, with their bounds, are
+//! [`Generator::with_options`] and [`Generator::generate`] (`options.rs`): the one front door
+//! of `cacn generate` and of the Python package's `cacn.generate`.
 
 mod airspace;
 mod circles;
 mod encounters;
 mod grid;
+mod options;
 mod spacing;
 mod streams;
 
@@ -37,6 +40,7 @@ pub use encounters::{
     ClimbThrough, Crossing, HeadOn, Overtake, climb_through, crossing, head_on, overtake,
 };
 pub use grid::{Grid, grid};
+pub use options::{OptionError, OptionKind, OptionValue, option_kind};
 pub use streams::{Streams, streams};
 
 use crate::math::Vec3;
