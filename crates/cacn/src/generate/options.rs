@@ -112,13 +112,15 @@ pub fn option_kind(name: &str) -> Option<OptionKind> {
 }
 
 /// The range of a number given to option `canonical`: lengths within the horizontal extent of
-/// a scenario, altitudes within its altitude band, speeds within its speed range, angles
-/// within a turn, densities from one UAV per 1000 km² to one per 100 m².
+/// a scenario, altitudes (both ends of the band) within its altitude range, speeds within its
+/// speed range, angles within a turn, the goal jitter within half a turn (a goal further round
+/// is nearer the other way), densities from one UAV per 1000 km² to one per 100 m².
 fn range(canonical: &str) -> (Real, Real) {
     match canonical {
-        "altitude-m" | "level-m" => ALTITUDE_RANGE_M,
+        "altitude-m" | "level-m" | "band-m" => ALTITUDE_RANGE_M,
         "slow-mps" | "fast-mps" => SPEED_RANGE_MPS,
         "angle-deg" => (-360.0, 360.0),
+        "goal-jitter-deg" => (-180.0, 180.0),
         "density" => (0.001, 10_000.0),
         _ => (-MAX_HORIZONTAL_M, MAX_HORIZONTAL_M),
     }
@@ -409,15 +411,7 @@ impl Generator {
                 }
                 (OptionKind::Count, OptionValue::Count(c)) => given.counts.push((option, c)),
                 (OptionKind::Band, OptionValue::Band(low, high)) => {
-                    // HIGH is bounded by the scenario's validation (its starts' altitudes).
-                    let low = check_number(option, low)?;
-                    if !high.is_finite() {
-                        return Err(OptionError::NotFinite {
-                            option: option.to_owned(),
-                            value: high,
-                        });
-                    }
-                    given.band = Some((low, high));
+                    given.band = Some((check_number(option, low)?, check_number(option, high)?));
                 }
                 (expected, _) => {
                     return Err(OptionError::Kind {
@@ -651,6 +645,26 @@ mod tests {
         assert_eq!(
             refuse(Family::Circle, "radius-m", Number(f64::NAN)),
             "radius-m must be a finite number, got NaN"
+        );
+        assert_eq!(
+            refuse(Family::RandomCircle, "goal-jitter-deg", Number(-190.0)),
+            "goal-jitter-deg must be within [-180, 180], got -190"
+        );
+        assert_eq!(
+            refuse(Family::RandomAirspace, "band-m", Band(500.0, 2e5)),
+            "band-m must be within [-1000, 100000], got 200000"
+        );
+        assert_eq!(
+            refuse(Family::RandomAirspace, "band-m", Band(-5000.0, 100.0)),
+            "band-m must be within [-1000, 100000], got -5000"
+        );
+        assert_eq!(
+            refuse(Family::RandomCircle, "altitude-max-m", Number(2e5)),
+            "band-m must be within [-1000, 100000], got 200000"
+        );
+        assert_eq!(
+            refuse(Family::RandomAirspace, "band-m", Band(100.0, f64::INFINITY)),
+            "band-m must be a finite number, got inf"
         );
         assert_eq!(
             refuse(Family::RandomAirspace, "band-m", Band(900.0, 800.0)),
