@@ -139,8 +139,11 @@ pub(super) fn write_plots(
     let pareto_options = ChartOptions {
         y_from_zero: true,
         show_points: true,
+        // The sizes on a line of their own: beside the sentence they were cut off at the
+        // legend's width.
         notes: vec![
-            format!("one point per UAV count ({})", join_sizes(spec)),
+            "one point per UAV count:".into(),
+            join_sizes(spec),
             "lower left is better".into(),
         ],
         ..ChartOptions::default()
