@@ -152,14 +152,23 @@ fn runs_are_deterministic_and_seeds_matter_for_random() {
     assert_ne!(a.events, c.events);
 }
 
+/// Eq. 2 and eq. 19 hold for every UAV at every step, the floor too, also with a shallow pitch
+/// bound and a slow pitch rate (descents onto the floor must start levelling off early).
 #[test]
 fn pitch_bound_rate_limit_and_floor_hold_for_the_cn_methods() {
-    for mut s in [
+    let cases = [(None, 0.1), (Some(0.2), 0.05), (Some(0.3), 0.02)];
+    for (mut s, (pitch_max, pitch_rate)) in [
         head_on(2000.0, 0.0, 60.0),
         crossing(1000.0, 1.0, 60.0),
         circle(8, 1000.0, 60.0),
-    ] {
-        s.params.pitch_rate_max_rad_s = 0.1;
+    ]
+    .into_iter()
+    .flat_map(|s| cases.map(|c| (s.clone(), c)))
+    {
+        s.params.pitch_rate_max_rad_s = pitch_rate;
+        if let Some(p) = pitch_max {
+            s.params.pitch_max_rad = p;
+        }
         s.params.min_altitude_m = 40.0;
         for m in ["contraction", "degree", "random"] {
             let r = fly(&s, m);

@@ -177,8 +177,8 @@ impl Flight {
             _ => self.nominal_vz(to_goal, dist_h),
         };
         // Slow enough near the floor and the ceiling to level off on them within the
-        // pitch-rate limit: the band is never overshot, so pitch_for's last resort (the band
-        // before the rate limit) stays unused.
+        // pitch-rate limit (eq. 19): the band is never overshot, so pitch_for's last resort
+        // (the band before the rate limit) stays unused.
         let braking = self.braking(params) * params.pitch_max_rad.cos();
         let desired_vz = desired_vz.clamp(
             -discrete_stop_rate(self.pos.z - params.min_altitude_m, dt, braking),
@@ -289,16 +289,32 @@ fn approach_rate(err: Real, rate: Real, dt: Real, braking: Real) -> Real {
 }
 
 /// The largest vertical speed toward a wall `room` metres away from which the UAV still
-/// levels off before it, the pitch changing once per step of `dt` by at most what `braking`
-/// (m/s²) allows: stopping from ż in decrements of braking·dt covers about ż²/(2·braking) +
-/// ż·dt/2, half a step more than the continuous bound of [`approach_rate`].
+/// levels off on it, the vertical speed falling once per step of `dt` by at most
+/// a = braking·dt (the pitch-rate limit of eq. 19).
+///
+/// Exact for the discrete stop: from ż, the steps cover dt·(ż + (ż − a) + … + (ż − n·a)) with
+/// n = ⌊ż/a⌋, more than the continuous ż²/(2·braking). With u = room/(a·dt) and n the largest
+/// integer with n(n+1)/2 ≤ u, the speed a·(n/2 + u/(n+1)) followed by decrements of a covers
+/// exactly `room` in n + 1 steps; any faster speed overshoots (room/dt when n = 0).
 fn discrete_stop_rate(room: Real, dt: Real, braking: Real) -> Real {
-    if !braking.is_finite() {
+    // No bound from an unknown or unlimited pitch rate; none possible from a zero one.
+    if braking.is_nan() || braking == Real::INFINITY || braking < 0.0 {
         return Real::INFINITY;
     }
     let room = room.max(0.0);
-    let half_step = 0.5 * braking * dt;
-    (2.0 * braking * room + half_step * half_step).sqrt() - half_step
+    let a = braking * dt;
+    if a <= 0.0 {
+        return 0.0;
+    }
+    let u = room / (a * dt);
+    let n = ((8.0 * u + 1.0).sqrt() - 1.0) / 2.0;
+    // Rounding can leave n(n+1)/2 a hair above u at a triangular number: step down then.
+    let mut n = n.floor();
+    if n * (n + 1.0) / 2.0 > u {
+        n -= 1.0;
+    }
+    let n = n.max(0.0);
+    a * (n / 2.0 + u / (n + 1.0))
 }
 
 /// What [`Flight::command`] did.
@@ -393,5 +409,52 @@ impl Flight {
                 Commanded::Flown { reversal: false }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Flying the bound step by step, the vertical speed falling by a = braking·dt each step
+    /// (never below the bound of the room left), ends on the wall, never past it, from any
+    /// room; and a speed a little above the bound cannot stop in time.
+    #[test]
+    fn the_discrete_stop_lands_on_the_wall() {
+        for (dt, braking) in [(1.0, 1.0), (1.0, 0.6), (0.5, 3.0), (0.1, 0.2)] {
+            let a = braking * dt;
+            for k in 0..400 {
+                let room0 = 0.037 * k as Real * (1.0 + a);
+                let mut room = room0;
+                let mut vz = discrete_stop_rate(room, dt, braking);
+                for _ in 0..10_000 {
+                    if vz <= 1e-12 {
+                        break;
+                    }
+                    room -= vz * dt;
+                    assert!(
+                        room >= -1e-9,
+                        "overshoot {room} from {room0} (dt {dt}, b {braking})"
+                    );
+                    vz = (vz - a).max(0.0).min(discrete_stop_rate(room, dt, braking));
+                }
+                assert!(
+                    room.abs() < 1e-6,
+                    "stopped {room} short of the wall from {room0}"
+                );
+                // Faster than the bound by 1 %: decrements of a overshoot.
+                let mut room = room0;
+                let mut vz = discrete_stop_rate(room0, dt, braking) * 1.01;
+                while vz > 0.0 {
+                    room -= vz * dt;
+                    vz -= a;
+                }
+                assert!(room0 == 0.0 || room < 0.0, "{room0}: {room}");
+            }
+        }
+        assert_eq!(discrete_stop_rate(5.0, 1.0, 0.0), 0.0);
+        assert_eq!(discrete_stop_rate(5.0, 1.0, Real::INFINITY), Real::INFINITY);
+        assert_eq!(discrete_stop_rate(5.0, 1.0, Real::NAN), Real::INFINITY);
+        assert_eq!(discrete_stop_rate(-3.0, 1.0, 1.0), 0.0);
     }
 }
