@@ -51,8 +51,8 @@ fn overtaking_is_resolved() {
     assert_resolved(&overtake(200.0, 5.0, 10.0, 100.0));
 }
 
-/// A slow overtake begun with the pair already horizontally inside the planning radius (gaps
-/// of 40 and 42 m against 1.1 · 35 m) and an airliner's slow pitch response: the key UAV is
+/// A slow overtake begun at the edge of the planning radius (gaps of 40 and 42 m against
+/// 1.1 · 35 m, entered within 2 s) and an airliner's slow pitch response: the key UAV is
 /// re-planned at every step while the alert lasts, and its climb must keep a rate that leaves
 /// the protected zone, not slow down to (z* − z_k)/t_cpa with the closest approach far off.
 #[test]
