@@ -182,6 +182,10 @@ pub struct Picture {
     t: Real,
     /// What the host declares of the picture's errors; kept by [`Picture::clear`].
     pub(crate) uncertainty: Uncertainty,
+    /// How far (s) the tracks of this picture were already predicted forward for its
+    /// declared age (`crate::step::allow_for`); reset by [`Picture::clear`], so a host that
+    /// declares once and refills the picture gets every picture predicted again.
+    pub(crate) predicted_s: Real,
     /// Positions, velocities and commanded levels, in arrays for detection.
     pub(crate) traffic: Traffic,
     /// Each track's flight model: its intent and how it is predicted to fly the step.
@@ -214,6 +218,7 @@ impl Picture {
     /// [`Uncertainty`]).
     pub fn clear(&mut self, t_s: Real) {
         self.t = t_s;
+        self.predicted_s = 0.0;
         self.traffic.pos.clear();
         self.traffic.vel.clear();
         self.traffic.active.clear();

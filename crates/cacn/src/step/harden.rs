@@ -15,8 +15,8 @@ use crate::picture::{Mode, Picture, Uncertainty};
 const BUFFER_SIGMAS: Real = 2.0;
 
 /// Prepares `picture` for a decision under `params.harden`: with `extrapolate`, each track is
-/// moved forward by the declared age (and the picture then declares an age of 0, so a second
-/// call moves nothing); returns the parameters the decision runs with, `params` itself when
+/// moved forward by the declared age (once per filling of the picture: a second call moves
+/// nothing, and the declaration stays the host's); returns the parameters the decision runs with, `params` itself when
 /// nothing is to be allowed for.
 pub fn allow_for<'p>(picture: &mut Picture, params: &'p Params) -> Cow<'p, Params> {
     let h = params.harden;
@@ -28,14 +28,19 @@ pub fn allow_for<'p>(picture: &mut Picture, params: &'p Params) -> Cow<'p, Param
     // has caught up with that: after the response time and the age.
     let unseen_s =
         if h.extrapolate { u.age_s } else { 0.0 } + if h.lead { u.response_s } else { 0.0 };
+    let mut now = u;
     if h.extrapolate && u.age_s > 0.0 {
-        extrapolate(picture, u.age_s);
-        picture.declare(Uncertainty { age_s: 0.0, ..u });
+        if picture.predicted_s < u.age_s {
+            extrapolate(picture, u.age_s - picture.predicted_s);
+            picture.predicted_s = u.age_s;
+        }
+        // The tracks now show their vehicles as they are: no age left to lead for.
+        now.age_s = 0.0;
     }
     if unseen_s > 0.0 {
         expect_followed(picture, unseen_s);
     }
-    widened(params, h, picture.uncertainty())
+    widened(params, h, now)
 }
 
 /// `params` with the buffers and the lead of `h` for the declared uncertainty `u`.
@@ -170,7 +175,19 @@ mod tests {
         assert_eq!(*used, params);
         assert_eq!(p.traffic().pos[0], Vec3::new(20.0, 0.0, 100.0));
         assert_eq!(p.flights()[0].pos, Vec3::new(20.0, 0.0, 100.0));
-        assert_eq!(p.uncertainty().age_s, 0.0);
+        assert_eq!(p.uncertainty().age_s, 2.0, "the host's declaration stands");
+        let _ = allow_for(&mut p, &params);
+        assert_eq!(p.traffic().pos[0], Vec3::new(20.0, 0.0, 100.0));
+        // Refilled with the declaration kept, the new picture is predicted again.
+        let pos = Vec3::new(0.0, 0.0, 100.0);
+        let route = Route {
+            start: pos,
+            goal: Vec3::new(2000.0, 0.0, 100.0),
+        };
+        let track = Track::new(TrackId(1), pos, Vec3::new(10.0, 0.0, 0.0))
+            .with_intent(Intent::cruise(route));
+        p.clear(1.0);
+        p.push(track);
         let _ = allow_for(&mut p, &params);
         assert_eq!(p.traffic().pos[0], Vec3::new(20.0, 0.0, 100.0));
     }
