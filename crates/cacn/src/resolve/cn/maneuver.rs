@@ -477,16 +477,11 @@ impl Surroundings {
         })
     }
 
-    /// How deep (m) profile `p` of the key UAV `uav` cuts into the protected zone of the worst
-    /// constraining UAV: m·S less the smallest vertical distance while the two are
-    /// horizontally within the protected radius; 0 when it never does.
-    fn profile_violation(&self, uav: &Flight, p: &Profile, gap: Real, params: &Params) -> Real {
-        self.profile_cut(uav, p, gap, params).depth
-    }
-
-    /// [`Surroundings::profile_violation`] with how long the profile cuts in: the seconds,
-    /// summed over the constraining UAVs, during which k is within m·S vertically of one while
-    /// horizontally within the protected radius of it.
+    /// How far profile `p` of the key UAV `uav` cuts into the protected zones: how deep (m·S
+    /// less the smallest vertical distance to the worst constraining UAV while the two are
+    /// horizontally within the protected radius; 0 when it never does), and for how long (the
+    /// seconds, summed over the constraining UAVs, during which k is within m·S vertically of
+    /// one while horizontally within the protected radius of it).
     ///
     /// The duration matters when the other UAV is already horizontally close: k's level now
     /// then sets the depth of every profile alike, and only the time spent inside tells a
@@ -621,7 +616,7 @@ impl Surroundings {
                 rate,
                 delay: 0.0,
             };
-            self.profile_violation(uav, &level, gap, params)
+            self.profile_cut(uav, &level, gap, params).depth
         } else {
             path_violation(z_k, z_k, rate, &self.constraints, gap)
         };
@@ -823,7 +818,7 @@ mod tests {
             "{down:?} {c:?}"
         );
         assert_eq!(
-            around.profile_violation(&flights[0], &profile, gap, &p),
+            around.profile_cut(&flights[0], &profile, gap, &p).depth,
             0.0
         );
     }
