@@ -135,13 +135,14 @@ pub fn returns(
 /// flown ahead with the vehicle's own response ([`crate::resolve::cn::verify`]): a return that
 /// the straight-line test lets go can still meet a track whose own manoeuvre has not ended.
 fn return_verified(ctx: &Decide<'_>, k: usize) -> bool {
-    use crate::resolve::cn::verify::{fly_command, path_of, protected_distance};
+    use crate::resolve::cn::verify::{Bounds, fly_command, path_of, protected_distance_below};
     let params = ctx.params;
     let steps = ((params.verify_horizon_s / params.step_s).ceil() as usize).max(1);
     let sp = params.margin * params.protected_radius_m();
     let zs = params.protected_volume();
     let uav = &ctx.flights()[k];
     let path = fly_command(uav, &[Command::Return], params, steps);
+    let bounds = Bounds::of(&path);
     let traffic = ctx.traffic();
     let speed_k = crate::math::horizontal(traffic.vel[k])
         .length()
@@ -163,7 +164,8 @@ fn return_verified(ctx: &Decide<'_>, k: usize) -> bool {
                     params,
                     steps,
                 );
-                clear = protected_distance(&path, &pj, zs) >= sp;
+                clear =
+                    protected_distance_below(&path, &bounds, &pj, &Bounds::of(&pj), zs, sp) >= sp;
             }
         },
     );

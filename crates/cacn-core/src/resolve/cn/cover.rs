@@ -28,7 +28,8 @@ use rand::RngExt;
 use super::maneuver::Surroundings;
 use super::select::{KeyNodeCache, KeyNodeMethod, rank_key_nodes};
 use super::verify::{
-    Path, Rollouts, closest_sample, command_key, fly_command, min_distance, protected_distance,
+    Bounds, Path, Rollouts, closest_sample, command_key, fly_command, min_distance,
+    protected_distance_below,
 };
 use super::{CnResolver, SenseChoice};
 use crate::detect::AlertThresholds;
@@ -147,7 +148,7 @@ pub fn best_manoeuvre(
     // The miss of a candidate path: the least distance to any neighbour's (kept per pair
     // while neither path changes, Rollouts::miss).
     let miss = |rollouts: &mut Rollouts, cmds: &[Command], path: &Path| {
-        rollouts.miss(k, command_key(cmds), path, &near, zs)
+        rollouts.miss(k, command_key(cmds), path, &near, zs, sp)
     };
     // The 3-D miss, where the volume is a cylinder (for the sphere it is the miss itself).
     let miss_3d = |rollouts: &Rollouts, path: &Path, miss: Real| match zs {
@@ -235,7 +236,15 @@ pub fn best_manoeuvre(
             *best = Some(v);
         }
     };
-    for c in options {
+    // Flown cheapest first: the first that clears is the answer (among those that clear the
+    // cheapest wins, the first listed of equal cost), and none after it can be better, so the
+    // rest are not flown. When none clears, every option has been flown and the farthest is
+    // chosen in the listed order, as the tie tolerance makes that choice depend on the order.
+    let mut order: Vec<usize> = (0..options.len()).collect();
+    order.sort_by(|&i, &j| cost(&options[i], 0.0).total_cmp(&cost(&options[j], 0.0)));
+    let mut flown: Vec<Option<Verified>> = vec![None; options.len()];
+    for i in order {
+        let c = options[i];
         let cmds = [Command::Vertical(c)];
         let path = fly_command(&uav, &cmds, params, steps);
         let (min_distance_m, closest) = miss(rollouts, &cmds, &path);
@@ -243,12 +252,27 @@ pub fn best_manoeuvre(
             vertical: c,
             track_rad: None,
             min_distance_m,
-            min_distance_3d_m: miss_3d(rollouts, &path, min_distance_m),
+            // The 3-D miss of a cylinder is flown only for the one kept (below).
+            min_distance_3d_m: min_distance_m,
             closest,
             cost: cost(&c, 0.0),
             path,
         };
-        consider(&mut best, v);
+        if v.clears(sp) {
+            let d3 = miss_3d(rollouts, &v.path, v.min_distance_m);
+            best = Some(Verified {
+                min_distance_3d_m: d3,
+                ..v
+            });
+            break;
+        }
+        flown[i] = Some(v);
+    }
+    if best.is_none() {
+        for mut v in flown.into_iter().flatten() {
+            v.min_distance_3d_m = miss_3d(rollouts, &v.path, v.min_distance_m);
+            consider(&mut best, v);
+        }
     }
     let mut best = best.expect("holding is always an option");
     if params.cn.manoeuvre == ManoeuvreRule::ThreeD && !best.clears(sp) {
@@ -284,10 +308,9 @@ fn is_open(ctx: &Decide<'_>, rollouts: &mut Rollouts, (a, b): (usize, usize), sp
     let p = ctx.params;
     rollouts.path(a, ctx.flights, ctx.traffic, ctx.is_cooperative(a), p);
     rollouts.path(b, ctx.flights, ctx.traffic, ctx.is_cooperative(b), p);
-    match (rollouts.get(a), rollouts.get(b)) {
-        (Some(pa), Some(pb)) => protected_distance(pa, pb, p.protected_volume()) < sp,
-        _ => true,
-    }
+    rollouts
+        .closer_than(a, b, p.protected_volume(), sp)
+        .unwrap_or(true)
 }
 
 /// The threat (eq. 16's M, 1/s) that track `k`'s edges carry now, and would carry if it flew
@@ -432,6 +455,7 @@ impl CnResolver {
         let mut best: Option<(usize, Verified, usize, Real)> = None;
         for &k in ranked {
             let v = best_manoeuvre(ctx, rollouts, k, coin, sp);
+            let bounds = Bounds::of(&v.path);
             let partners: Vec<usize> = open
                 .iter()
                 .filter_map(|&((x, y), _)| {
@@ -454,9 +478,10 @@ impl CnResolver {
                         ctx.is_cooperative(j),
                         ctx.params,
                     );
-                    rollouts
-                        .get(j)
-                        .is_some_and(|pj| protected_distance(&v.path, pj, zs) >= sp)
+                    rollouts.get(j).is_some_and(|pj| {
+                        protected_distance_below(&v.path, &bounds, pj, rollouts.bounds(j), zs, sp)
+                            >= sp
+                    })
                 })
                 .count();
             let threat = threat_change(ctx, k, &v);

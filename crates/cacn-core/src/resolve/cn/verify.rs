@@ -137,6 +137,90 @@ pub fn protected_distance(a: &[Vec3], b: &[Vec3], volume: ProtectedVolume) -> Re
     best
 }
 
+/// Segments per box of [`Bounds`]: 8 steps of 1 s are 120 m of travel at 15 m/s, so a
+/// neighbour that passes a few hundred metres away is ruled out by six or seven box tests
+/// instead of fifty segment approaches.
+const CHUNK: usize = 8;
+
+/// Time-aligned bounds of a path: for each run of [`CHUNK`] segments, the box of its samples.
+/// Between samples the motion is straight, so the box holds the path over that time; two
+/// paths whose boxes of the same time are apart cannot come closer than the boxes' gap then.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Bounds(Vec<(Vec3, Vec3)>);
+
+impl Bounds {
+    /// The boxes of `path`: box c holds samples c·CHUNK ..= (c+1)·CHUNK.
+    ///
+    /// # Complexity
+    /// O(|path|).
+    pub fn of(path: &[Vec3]) -> Self {
+        if path.is_empty() {
+            return Self(Vec::new());
+        }
+        let chunks = (path.len() - 1).div_ceil(CHUNK).max(1);
+        Self(
+            (0..chunks)
+                .map(|c| {
+                    let end = ((c + 1) * CHUNK).min(path.len() - 1);
+                    path[c * CHUNK..=end]
+                        .iter()
+                        .fold((path[c * CHUNK], path[c * CHUNK]), |(lo, hi), &x| {
+                            (lo.min(x), hi.max(x))
+                        })
+                })
+                .collect(),
+        )
+    }
+}
+
+/// Rounding slack (m) of the box test: a box gap is a lower bound of the sampled distances
+/// exactly (float subtraction is monotone), and of the points between samples within rounding
+/// of coordinates of at most some 10⁶ m; a millimetre is far beyond both.
+const BOUND_SLACK_M: Real = 1e-3;
+
+/// [`protected_distance`] where it is below `cap`, bit for bit; otherwise some value at least
+/// `cap` (infinite when no part of the two paths comes near). Runs of segments whose boxes
+/// ([`Bounds`], of the same paths) are farther apart than `cap` are skipped: the covering loop
+/// asks only whether a command keeps m·S and, when it does not, how close it passes, so the
+/// distance of a pair that never comes near is not needed, and it is most of the pairs.
+///
+/// # Complexity
+/// O(min(|a|, |b|) / CHUNK) box tests, plus O(CHUNK) per run of segments within `cap`.
+pub fn protected_distance_below(
+    a: &[Vec3],
+    ba: &Bounds,
+    b: &[Vec3],
+    bb: &Bounds,
+    volume: ProtectedVolume,
+    cap: Real,
+) -> Real {
+    let n = a.len().min(b.len());
+    if n == 0 {
+        return Real::INFINITY;
+    }
+    let reach = cap + BOUND_SLACK_M;
+    let mut best = Real::INFINITY;
+    for (c, (&(alo, ahi), &(blo, bhi))) in ba.0.iter().zip(&bb.0).enumerate() {
+        let start = c * CHUNK;
+        if start >= n {
+            break;
+        }
+        let gap = (alo - bhi).max(blo - ahi).max(Vec3::ZERO);
+        let near = match volume {
+            ProtectedVolume::Sphere => gap.length_squared() <= reach * reach,
+            ProtectedVolume::Cylinder { z_scale } => {
+                gap.x * gap.x + gap.y * gap.y <= reach * reach && z_scale * gap.z <= reach
+            }
+        };
+        if !near {
+            continue;
+        }
+        let end = ((c + 1) * CHUNK).min(n - 1);
+        best = best.min(protected_distance(&a[start..=end], &b[start..=end], volume));
+    }
+    best
+}
+
 /// The sample (index into both paths) nearest to the closest approach of two paths; `None`
 /// when they share no sample. Tells on which side of a path another passes, e.g. which sense
 /// moves a partner away from a key node (TCAS's complementary senses, by geometry).
@@ -191,6 +275,8 @@ const MAX_KEPT_MISSES: usize = 1 << 22;
 pub struct Rollouts {
     steps: usize,
     paths: Vec<Option<Path>>,
+    /// The boxes of each flown path ([`Bounds`]).
+    bounds: Vec<Bounds>,
     generations: Vec<u32>,
     misses: rustc_hash::FxHashMap<usize, Misses>,
     /// How many distances `misses` holds (at most about [`MAX_KEPT_MISSES`]).
@@ -203,6 +289,7 @@ impl Rollouts {
         Self {
             steps,
             paths: vec![None; n],
+            bounds: vec![Bounds::default(); n],
             generations: vec![0; n],
             misses: rustc_hash::FxHashMap::default(),
             kept: 0,
@@ -217,8 +304,9 @@ impl Rollouts {
     /// The least distance, in the metric of `volume`, from `path` (track `k` flying the
     /// commands of `key`) to the paths of `near` (ascending, each already flown by
     /// [`Rollouts::path`]; one not flown is skipped), and the track at it (the first of equals).
-    /// The same as the fold of [`protected_distance`] over them, distances of unchanged pairs
-    /// taken from the last call.
+    /// The same as the fold of [`protected_distance`] over them where it is below `cap`
+    /// ([`protected_distance_below`]: beyond it, some value at least `cap` and a track at it),
+    /// distances of unchanged pairs taken from the last call with the same `cap`.
     pub fn miss(
         &mut self,
         k: usize,
@@ -226,7 +314,9 @@ impl Rollouts {
         path: &Path,
         near: &[usize],
         volume: ProtectedVolume,
+        cap: Real,
     ) -> (Real, Option<usize>) {
+        let bounds = Bounds::of(path);
         if self.kept + near.len() > MAX_KEPT_MISSES {
             self.misses.clear();
             self.kept = 0;
@@ -246,7 +336,7 @@ impl Rollouts {
             }
             let d = match old.get(at) {
                 Some(&(oj, og, d)) if oj as usize == j && og == gj => d,
-                _ => protected_distance(path, pj, volume),
+                _ => protected_distance_below(path, &bounds, pj, &self.bounds[j], volume, cap),
             };
             // Track indices of a picture fit in u32 (its arrays are indexed by them).
             fresh.push((j as u32, gj, d));
@@ -274,8 +364,30 @@ impl Rollouts {
         params: &Params,
     ) -> &Path {
         let steps = self.steps;
-        self.paths[k]
-            .get_or_insert_with(|| path_of(k, flights, traffic, cooperative, params, steps))
+        if self.paths[k].is_none() {
+            let p = path_of(k, flights, traffic, cooperative, params, steps);
+            self.bounds[k] = Bounds::of(&p);
+            self.paths[k] = Some(p);
+        }
+        self.paths[k].as_ref().expect("flown above")
+    }
+
+    /// The boxes of track `k`'s path ([`Bounds`]; empty if it has not been flown).
+    pub fn bounds(&self, k: usize) -> &Bounds {
+        &self.bounds[k]
+    }
+
+    /// Whether the paths of tracks `a` and `b`, both flown, pass closer than `cap` in the
+    /// metric of `volume` ([`protected_distance_below`]); `None` when one is not flown.
+    pub fn closer_than(
+        &self,
+        a: usize,
+        b: usize,
+        volume: ProtectedVolume,
+        cap: Real,
+    ) -> Option<bool> {
+        let (pa, pb) = (self.get(a)?, self.get(b)?);
+        Some(protected_distance_below(pa, &self.bounds[a], pb, &self.bounds[b], volume, cap) < cap)
     }
 
     /// The path of track `k` if it has been flown ([`Rollouts::path`]).
@@ -335,6 +447,12 @@ mod tests {
         (0..11).map(|i| a + v * i as Real).collect()
     }
 
+    /// Track `j`'s path is `p`, as [`Rollouts::path`] keeps it.
+    fn set(r: &mut Rollouts, j: usize, p: Path) {
+        r.bounds[j] = Bounds::of(&p);
+        r.paths[j] = Some(p);
+    }
+
     /// The fold `Rollouts::miss` stands for.
     fn fold(
         r: &Rollouts,
@@ -355,10 +473,11 @@ mod tests {
         let mut r = Rollouts::new(6, 10);
         for j in 1..6 {
             let y = 40.0 * j as Real;
-            r.paths[j] = Some(line(
-                Vec3::new(200.0, y, 100.0),
-                Vec3::new(-10.0, -2.0, 0.0),
-            ));
+            set(
+                &mut r,
+                j,
+                line(Vec3::new(200.0, y, 100.0), Vec3::new(-10.0, -2.0, 0.0)),
+            );
         }
         let near = [1, 2, 3, 4, 5];
         let key = [1, 2, 3, 4, 5, 6];
@@ -371,29 +490,31 @@ mod tests {
             ProtectedVolume::Cylinder { z_scale: 1.0 },
         ] {
             assert_eq!(
-                r.miss(0, key, &path, &near, volume),
+                r.miss(0, key, &path, &near, volume, Real::INFINITY),
                 fold(&r, &path, &near, volume)
             );
             // Track 3 is commanded: its path changes and its distance is flown again; the
             // others are taken from the last call.
             r.invalidate(3);
-            r.paths[3] = Some(line(
-                Vec3::new(150.0, 0.0, 100.0),
-                Vec3::new(-10.0, 0.0, 0.0),
-            ));
-            let got = r.miss(0, key, &path, &near, volume);
+            set(
+                &mut r,
+                3,
+                line(Vec3::new(150.0, 0.0, 100.0), Vec3::new(-10.0, 0.0, 0.0)),
+            );
+            let got = r.miss(0, key, &path, &near, volume, Real::INFINITY);
             assert_eq!(got, fold(&r, &path, &near, volume));
             assert_eq!(got.1, Some(3));
             // A track not flown is skipped, as by the fold.
             r.invalidate(4);
             assert_eq!(
-                r.miss(0, key, &path, &near, volume),
+                r.miss(0, key, &path, &near, volume, Real::INFINITY),
                 fold(&r, &path, &near, volume)
             );
-            r.paths[4] = Some(line(
-                Vec3::new(200.0, 160.0, 100.0),
-                Vec3::new(-10.0, -2.0, 0.0),
-            ));
+            set(
+                &mut r,
+                4,
+                line(Vec3::new(200.0, 160.0, 100.0), Vec3::new(-10.0, -2.0, 0.0)),
+            );
             // The candidate itself commanded: everything it kept is dropped.
             r.invalidate(0);
             assert!(!r.misses.contains_key(&0));
@@ -517,6 +638,49 @@ mod tests {
         assert!(ds >= sphere.protected_radius_m(), "{ds}");
         assert!((dc - 30.0).abs() < 1e-6, "{dc}");
         assert!(dc < cylinder.protected_radius_m(), "{dc}");
+    }
+
+    proptest::proptest! {
+        /// The bounded distance is the distance bit for bit where it is below the cap, and at
+        /// least the cap elsewhere, for both volumes and paths of unequal lengths.
+        #[test]
+        fn the_bounded_distance_is_exact_below_its_cap(
+            a0 in proptest::array::uniform3(-300.0..300.0f64),
+            b0 in proptest::array::uniform3(-300.0..300.0f64),
+            va in proptest::array::uniform3(-15.0..15.0f64),
+            vb in proptest::array::uniform3(-15.0..15.0f64),
+            turn in -0.3..0.3f64,
+            la in 1usize..60,
+            lb in 1usize..60,
+            cap in 1.0..200.0f64,
+            cylinder in proptest::bool::ANY,
+        ) {
+            // Paths that bend (a turn rate and a climb that changes), not only straight lines.
+            let bend = |p0: [f64; 3], v: [f64; 3], n: usize| -> Path {
+                let mut x = Vec3::from_array(p0);
+                let mut v = Vec3::from_array(v);
+                (0..n).map(|_| {
+                    let here = x;
+                    x += v;
+                    let (s, c) = turn.sin_cos();
+                    v = Vec3::new(v.x * c - v.y * s, v.x * s + v.y * c, v.z * 0.9);
+                    here
+                }).collect()
+            };
+            let (a, b) = (bend(a0, va, la), bend(b0, vb, lb));
+            let volume = if cylinder {
+                ProtectedVolume::Cylinder { z_scale: 2.5 }
+            } else {
+                ProtectedVolume::Sphere
+            };
+            let exact = protected_distance(&a, &b, volume);
+            let bounded = protected_distance_below(&a, &Bounds::of(&a), &b, &Bounds::of(&b), volume, cap);
+            if exact < cap {
+                proptest::prop_assert_eq!(bounded.to_bits(), exact.to_bits());
+            } else {
+                proptest::prop_assert!(bounded >= cap, "{} {}", bounded, exact);
+            }
+        }
     }
 
     #[test]
