@@ -116,16 +116,20 @@ pub fn returns(
     decision: &mut Decision,
 ) {
     let mut ctx = Decide::new(params, picture, network);
+    let steps = ((params.verify_horizon_s / params.step_s).ceil() as usize).max(1);
+    // The paths of the tracks near the returns, flown once for all of them.
+    let mut rollouts = crate::resolve::cn::verify::Rollouts::new(ctx.flights.len(), steps);
     for k in 0..ctx.flights.len() {
         if decision.commanded.get(k).copied().unwrap_or(false)
             || ctx.flights[k].mode != Mode::Avoid
             || !ctx.is_cooperative(k)
             || !may_return(ctx.traffic, ctx.network, ctx.flights, k, ctx.params)
-            || (decision.verify_returns && !return_verified(&ctx, k))
+            || (decision.verify_returns && !return_verified(&ctx, &mut rollouts, k))
         {
             continue;
         }
         ctx.start_return(k);
+        rollouts.invalidate(k);
         decision.returned.push(k);
     }
     decision.commands.append(&mut ctx.commands);
@@ -134,10 +138,14 @@ pub fn returns(
 /// Whether the return of track `k` keeps m·S from every track within the verification horizon,
 /// flown ahead with the vehicle's own response ([`crate::resolve::cn::verify`]): a return that
 /// the straight-line test lets go can still meet a track whose own manoeuvre has not ended.
-fn return_verified(ctx: &Decide<'_>, k: usize) -> bool {
-    use crate::resolve::cn::verify::{Bounds, fly_command, path_of, protected_distance_below};
+fn return_verified(
+    ctx: &Decide<'_>,
+    rollouts: &mut crate::resolve::cn::verify::Rollouts,
+    k: usize,
+) -> bool {
+    use crate::resolve::cn::verify::{Bounds, fly_command, protected_distance_below};
     let params = ctx.params;
-    let steps = ((params.verify_horizon_s / params.step_s).ceil() as usize).max(1);
+    let steps = rollouts.steps();
     let sp = params.margin * params.protected_radius_m();
     let zs = params.protected_volume();
     let uav = &ctx.flights()[k];
@@ -156,16 +164,10 @@ fn return_verified(ctx: &Decide<'_>, k: usize) -> bool {
         steps as Real * params.step_s,
         |j| {
             if clear {
-                let pj = path_of(
-                    j,
-                    ctx.flights(),
-                    traffic,
-                    ctx.is_cooperative(j),
-                    params,
-                    steps,
-                );
+                rollouts.path(j, ctx.flights(), traffic, ctx.is_cooperative(j), params);
+                let pj = rollouts.get(j).expect("flown above");
                 clear =
-                    protected_distance_below(&path, &bounds, &pj, &Bounds::of(&pj), zs, sp) >= sp;
+                    protected_distance_below(&path, &bounds, pj, rollouts.bounds(j), zs, sp) >= sp;
             }
         },
     );

@@ -44,6 +44,9 @@ pub struct CnResolver {
     method: KeyNodeMethod,
     sense: SenseChoice,
     rng: ChaCha8Rng,
+    /// The covering loop's paths, kept for the next step (they change no decision:
+    /// [`verify::PathMemory`]).
+    paths: verify::PathMemory,
 }
 
 impl CnResolver {
@@ -56,6 +59,7 @@ impl CnResolver {
             method,
             sense: SenseChoice::Objective,
             rng,
+            paths: verify::PathMemory::default(),
         }
     }
 

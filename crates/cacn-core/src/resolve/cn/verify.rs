@@ -30,22 +30,183 @@ pub fn fly_ahead(flight: &Flight, params: &Params, steps: usize) -> Path {
     if f.mode == Mode::Arrived {
         return out;
     }
-    let dt = params.step_s;
     for _ in 0..steps {
-        let to_goal = f.goal - f.pos;
-        let over_goal = horizontal(to_goal).length() <= f.speed * dt
-            && to_goal.z.abs() <= 3.0 * params.separation_m;
-        if to_goal.length() <= f.speed * dt || over_goal {
-            out.push(f.goal);
-            break;
+        match step_ahead(&mut f, params) {
+            Ahead::Moved(p) => out.push(p),
+            Ahead::Arrived(goal) => {
+                out.push(goal);
+                break;
+            }
         }
-        f.pitch_flown = f.pitch;
-        f.pos += f.velocity() * dt;
-        f.pos.z = f.pos.z.clamp(params.min_altitude_m, params.max_altitude_m);
-        out.push(f.pos);
-        f.plan_step(params);
     }
     out
+}
+
+/// One step of [`fly_ahead`].
+enum Ahead {
+    /// The position after the step; the flight is re-planned for the next.
+    Moved(Vec3),
+    /// Arrival: the goal, where the path ends (the flight is left as it was).
+    Arrived(Vec3),
+}
+
+/// One step of [`fly_ahead`]'s loop on `f`: the same code whether a path is flown whole or
+/// resumed ([`PathMemory`]), so both give the same samples bit for bit.
+fn step_ahead(f: &mut Flight, params: &Params) -> Ahead {
+    let dt = params.step_s;
+    let to_goal = f.goal - f.pos;
+    let over_goal = horizontal(to_goal).length() <= f.speed * dt
+        && to_goal.z.abs() <= 3.0 * params.separation_m;
+    if to_goal.length() <= f.speed * dt || over_goal {
+        return Ahead::Arrived(f.goal);
+    }
+    f.pitch_flown = f.pitch;
+    f.pos += f.velocity() * dt;
+    f.pos.z = f.pos.z.clamp(params.min_altitude_m, params.max_altitude_m);
+    let p = f.pos;
+    f.plan_step(params);
+    Ahead::Moved(p)
+}
+
+/// Every bit of a flight's state that its path depends on: two flights with the same bits fly
+/// the same path (`==` on floats would take −0 for +0 and never match a NaN).
+fn flight_bits(f: &Flight) -> [u64; 23] {
+    let v = |x: Vec3| [x.x.to_bits(), x.y.to_bits(), x.z.to_bits()];
+    let (p, s, g) = (v(f.pos), v(f.start), v(f.goal));
+    let c = f.command;
+    [
+        p[0],
+        p[1],
+        p[2],
+        f.speed.to_bits(),
+        f.heading.to_bits(),
+        f.pitch.to_bits(),
+        f.pitch_flown.to_bits(),
+        u64::from(f.track_override.is_some()),
+        f.track_override.map_or(0, Real::to_bits),
+        s[0],
+        s[1],
+        s[2],
+        g[0],
+        g[1],
+        g[2],
+        f.mode as u64,
+        u64::from(c.is_some()),
+        c.map_or(0, |c| c.sense as u64),
+        c.map_or(0, |c| c.target_z.to_bits()),
+        c.map_or(0, |c| c.rate_mps.to_bits()),
+        c.and_then(|c| c.intruder).map_or(u64::MAX, |j| j as u64),
+        c.map_or(0, |c| c.issued_at.to_bits()),
+        u64::from(f.reversals),
+    ]
+}
+
+/// A kept path and where it can be resumed from.
+#[derive(Debug, Clone)]
+struct Kept {
+    /// The state the path was flown from.
+    at: [u64; 23],
+    /// The state after its first step, re-planned (`None` when it arrived in it).
+    next: Option<[u64; 23]>,
+    /// The state after its last step, to fly one step more from.
+    end: Flight,
+    /// Whether arrival ended it before the horizon.
+    ended: bool,
+    path: Path,
+}
+
+/// The paths of cooperative tracks flown at one decision, kept for the next by track index.
+/// A track flying its intent between two decisions is, at the next, in the state its path had
+/// after one step (the vehicles fly the same guidance, [`Flight::plan_step`]): its new path is
+/// the old one less its first sample plus one step more, two steps of guidance instead of a
+/// horizon's. Whether that holds is checked bit for bit on the whole state, never assumed: a
+/// track commanded, re-sensed or re-ordered since is flown whole. Decisions are the same with
+/// or without it.
+#[derive(Debug, Clone, Default)]
+pub struct PathMemory {
+    /// The parameters and horizon the paths were flown with (any change forgets them all).
+    params: String,
+    steps: usize,
+    kept: Vec<Option<Kept>>,
+    /// How many paths were resumed rather than flown whole.
+    resumed: usize,
+}
+
+impl PathMemory {
+    /// Ready for a decision over `n` tracks with `params` and a horizon of `steps`.
+    fn prepare(&mut self, n: usize, params: &Params, steps: usize) {
+        let key = format!("{params:?}");
+        if key != self.params || steps != self.steps {
+            self.kept.clear();
+            self.params = key;
+            self.steps = steps;
+        }
+        self.kept.resize(n, None);
+    }
+
+    /// [`fly_ahead`] of `flight`, track `k`, for the prepared horizon, resumed from the path
+    /// kept for it where its state is the one that path foresaw.
+    fn fly(&mut self, k: usize, flight: &Flight, params: &Params) -> Path {
+        let steps = self.steps;
+        if flight.mode == Mode::Arrived {
+            self.kept[k] = None;
+            return vec![flight.pos];
+        }
+        let bits = flight_bits(flight);
+        if let Some(kept) = self.kept[k].as_mut() {
+            if kept.at == bits {
+                return kept.path.clone();
+            }
+            if kept.next == Some(bits) && kept.path.len() >= 2 {
+                kept.path.remove(0);
+                if !kept.ended {
+                    match step_ahead(&mut kept.end, params) {
+                        Ahead::Moved(p) => kept.path.push(p),
+                        Ahead::Arrived(goal) => {
+                            kept.path.push(goal);
+                            kept.ended = true;
+                        }
+                    }
+                }
+                let mut f = *flight;
+                kept.next = match step_ahead(&mut f, params) {
+                    Ahead::Moved(_) => Some(flight_bits(&f)),
+                    Ahead::Arrived(_) => None,
+                };
+                kept.at = bits;
+                self.resumed += 1;
+                return kept.path.clone();
+            }
+        }
+        let mut f = *flight;
+        let mut path = Vec::with_capacity(steps + 1);
+        path.push(f.pos);
+        let mut next = None;
+        let mut ended = false;
+        for i in 0..steps {
+            match step_ahead(&mut f, params) {
+                Ahead::Moved(p) => {
+                    path.push(p);
+                    if i == 0 {
+                        next = Some(flight_bits(&f));
+                    }
+                }
+                Ahead::Arrived(goal) => {
+                    path.push(goal);
+                    ended = true;
+                    break;
+                }
+            }
+        }
+        self.kept[k] = Some(Kept {
+            at: bits,
+            next,
+            end: f,
+            ended,
+            path: path.clone(),
+        });
+        path
+    }
 }
 
 /// A track known only by its position and velocity (non-cooperative traffic: no intent to
@@ -281,6 +442,8 @@ pub struct Rollouts {
     misses: rustc_hash::FxHashMap<usize, Misses>,
     /// How many distances `misses` holds (at most about [`MAX_KEPT_MISSES`]).
     kept: usize,
+    /// The paths of the last decision ([`PathMemory`]).
+    memory: PathMemory,
 }
 
 impl Rollouts {
@@ -293,7 +456,23 @@ impl Rollouts {
             generations: vec![0; n],
             misses: rustc_hash::FxHashMap::default(),
             kept: 0,
+            memory: PathMemory::default(),
         }
+    }
+
+    /// [`Rollouts::new`] for `params`, resuming the paths of the last decision kept in
+    /// `memory` (handed back by [`Rollouts::into_memory`]).
+    pub fn with_memory(n: usize, steps: usize, params: &Params, mut memory: PathMemory) -> Self {
+        memory.prepare(n, params, steps);
+        Self {
+            memory,
+            ..Self::new(n, steps)
+        }
+    }
+
+    /// The paths of this decision, for the next.
+    pub fn into_memory(self) -> PathMemory {
+        self.memory
     }
 
     /// How many times track `k`'s path has been forgotten ([`Rollouts::invalidate`]).
@@ -365,7 +544,11 @@ impl Rollouts {
     ) -> &Path {
         let steps = self.steps;
         if self.paths[k].is_none() {
-            let p = path_of(k, flights, traffic, cooperative, params, steps);
+            let p = if cooperative && traffic.active[k] && self.memory.steps == steps {
+                self.memory.fly(k, &flights[k], params)
+            } else {
+                path_of(k, flights, traffic, cooperative, params, steps)
+            };
             self.bounds[k] = Bounds::of(&p);
             self.paths[k] = Some(p);
         }
@@ -521,6 +704,58 @@ mod tests {
             r.misses.clear();
             r.kept = 0;
         }
+    }
+
+    /// A track flown step by step as the vehicles fly, its path asked at every step: the
+    /// memory's resumed path is the path flown whole, bit for bit, through a climb command, its
+    /// level-off and the arrival at the goal; a command between two steps is flown whole.
+    #[test]
+    fn a_resumed_path_is_the_path_flown_whole() {
+        let p = Params {
+            pitch_rate_max_rad_s: 0.1524,
+            ..Params::default()
+        };
+        let steps = 50;
+        let mut memory = PathMemory::default();
+        memory.prepare(1, &p, steps);
+        let mut f = Flight::new(
+            Vec3::new(0.0, 0.0, 100.0),
+            Vec3::new(700.0, 300.0, 100.0),
+            10.0,
+            &p,
+        );
+        let bits = |path: &Path| {
+            path.iter()
+                .map(|x| x.to_array().map(f64::to_bits))
+                .collect::<Vec<_>>()
+        };
+        for t in 0..120 {
+            if t == 10 {
+                f.apply(
+                    &Command::Vertical(VerticalCommand {
+                        sense: Sense::Climb,
+                        target_z: 160.0,
+                        rate_mps: 3.0,
+                        intruder: None,
+                        issued_at: t as Real,
+                    }),
+                    &p,
+                );
+            }
+            let whole = fly_ahead(&f, &p, steps);
+            let kept = memory.fly(0, &f, &p);
+            assert_eq!(bits(&kept), bits(&whole), "step {t}");
+
+            if f.mode == Mode::Arrived {
+                break;
+            }
+            if let Ahead::Arrived(goal) = step_ahead(&mut f, &p) {
+                f.pos = goal;
+                f.mode = Mode::Arrived;
+            }
+        }
+        // Every step but the first, the one after the command and the arrival resumed.
+        assert!(memory.resumed > 60, "{}", memory.resumed);
     }
 
     fn east(z: Real) -> Flight {
