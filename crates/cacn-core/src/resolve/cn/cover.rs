@@ -332,6 +332,133 @@ fn threat_change(ctx: &Decide<'_>, k: usize, v: &Verified) -> Real {
     after - now
 }
 
+/// An open alert's place in the order of the covering loop: most urgent first (eq. 13's
+/// modified tau, else the time of closest approach), then by pair.
+#[derive(Debug, Clone, Copy)]
+struct ByUrgency(Real, (usize, usize));
+
+impl PartialEq for ByUrgency {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == std::cmp::Ordering::Equal
+    }
+}
+
+impl Eq for ByUrgency {}
+
+impl PartialOrd for ByUrgency {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for ByUrgency {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
+    }
+}
+
+/// The open alerts of one covering loop: those whose two tracks, flying their intent, pass
+/// closer than m·S and of which one may still move, not given up; in the loop's order, with
+/// the open partners of each track.
+#[derive(Debug)]
+struct OpenAlerts {
+    order: BTreeSet<ByUrgency>,
+    urgency: rustc_hash::FxHashMap<(usize, usize), Real>,
+    partners: Vec<Vec<usize>>,
+    /// Whether each alert is open, with the generations of the two paths it was found on.
+    verdicts: rustc_hash::FxHashMap<(usize, usize), (u32, u32, bool)>,
+}
+
+impl OpenAlerts {
+    fn new(n: usize) -> Self {
+        Self {
+            order: BTreeSet::new(),
+            urgency: rustc_hash::FxHashMap::default(),
+            partners: vec![Vec::new(); n],
+            verdicts: rustc_hash::FxHashMap::default(),
+        }
+    }
+
+    /// The most urgent open alert.
+    fn most_urgent(&self) -> Option<(usize, usize)> {
+        self.order.first().map(|x| x.1)
+    }
+
+    /// Whether track `u` is in an open alert.
+    fn has_member(&self, u: usize) -> bool {
+        !self.partners[u].is_empty()
+    }
+
+    /// The open partners of track `k`.
+    fn partners(&self, k: usize) -> &[usize] {
+        &self.partners[k]
+    }
+
+    /// Takes `pair` out (given up, or about to be looked at again).
+    fn remove(&mut self, pair: (usize, usize)) {
+        if let Some(u) = self.urgency.remove(&pair) {
+            self.order.remove(&ByUrgency(u, pair));
+            let (a, b) = pair;
+            self.partners[a].retain(|&x| x != b);
+            self.partners[b].retain(|&x| x != a);
+        }
+    }
+
+    /// Looks at alert `pair` again: open or not, as the full scan of the alerts would find it.
+    fn refresh(
+        &mut self,
+        ctx: &Decide<'_>,
+        rollouts: &mut Rollouts,
+        given_up: &BTreeSet<(usize, usize)>,
+        pair: (usize, usize),
+        sp: Real,
+        th: &AlertThresholds,
+    ) {
+        self.remove(pair);
+        let (a, b) = pair;
+        let movable = |u: usize| !ctx.commanded[u] && ctx.is_cooperative(u);
+        if given_up.contains(&pair) || (!movable(a) && !movable(b)) {
+            return;
+        }
+        let generations = (rollouts.generation(a), rollouts.generation(b));
+        let open_now = match self.verdicts.get(&pair) {
+            Some(&(ga, gb, v)) if (ga, gb) == generations => v,
+            _ => {
+                let v = is_open(ctx, rollouts, pair, sp);
+                self.verdicts
+                    .insert(pair, (generations.0, generations.1, v));
+                v
+            }
+        };
+        if open_now {
+            let u = urgency(&ctx.traffic.geometry(a, b, th));
+            self.order.insert(ByUrgency(u, pair));
+            self.urgency.insert(pair, u);
+            self.partners[a].push(b);
+            self.partners[b].push(a);
+        }
+    }
+
+    /// Track `k` was commanded: its alerts (the network's, re-predicted) are looked at again;
+    /// the others depend on other tracks only and stand.
+    fn moved(
+        &mut self,
+        ctx: &Decide<'_>,
+        rollouts: &mut Rollouts,
+        given_up: &BTreeSet<(usize, usize)>,
+        k: usize,
+        sp: Real,
+        th: &AlertThresholds,
+    ) {
+        for j in std::mem::take(&mut self.partners[k]) {
+            self.remove((k.min(j), k.max(j)));
+        }
+        for j in ctx.network.alert_partners(k) {
+            self.refresh(ctx, rollouts, given_up, (k.min(j), k.max(j)), sp, th);
+        }
+    }
+}
+
 impl CnResolver {
     /// The covering loop (module doc).
     pub(super) fn cover(&mut self, ctx: &mut Decide<'_>) {
@@ -345,51 +472,29 @@ impl CnResolver {
         // By collision space: a map, not a scan (the spaces of a dense step are many).
         let mut caches: std::collections::BTreeMap<Vec<usize>, KeyNodeCache> =
             std::collections::BTreeMap::new();
-        // Whether each alert is open, with the generations of its two paths it was found on: a
-        // pass commands one or two tracks, so the verdicts of the other alerts stand.
-        let mut verdicts: rustc_hash::FxHashMap<(usize, usize), (u32, u32, bool)> =
-            rustc_hash::FxHashMap::default();
+        // The open alerts, kept from pass to pass: whether an alert is open depends on its
+        // two tracks alone (their paths, whether they may still move, their geometry), and a
+        // pass commands one or two tracks, so only the alerts of those are looked at again
+        // (scanning every alert at every pass made a dense step quadratic in its alerts).
+        let mut open = OpenAlerts::new(n);
+        let alerts: Vec<(usize, usize)> = ctx.network.alerts.iter().copied().collect();
+        for &pair in &alerts {
+            open.refresh(ctx, &mut rollouts, &given_up, pair, sp, &th);
+        }
         ctx.verify_returns = true;
         // Each pass commands a track or gives up on an alert: at most n + alerts passes.
-        for _ in 0..(2 * n + ctx.network.alerts.len() + 1) {
-            let alerts: Vec<(usize, usize)> = ctx.network.alerts.iter().copied().collect();
-            let mut open: Vec<((usize, usize), Real)> = Vec::new();
-            for pair in alerts {
-                let (a, b) = pair;
-                if given_up.contains(&pair) {
-                    continue;
-                }
-                let movable = |u: usize| !ctx.commanded[u] && ctx.is_cooperative(u);
-                if !movable(a) && !movable(b) {
-                    continue;
-                }
-                let generations = (rollouts.generation(a), rollouts.generation(b));
-                let open_now = match verdicts.get(&pair) {
-                    Some(&(ga, gb, v)) if (ga, gb) == generations => v,
-                    _ => {
-                        let v = is_open(ctx, &mut rollouts, pair, sp);
-                        verdicts.insert(pair, (generations.0, generations.1, v));
-                        v
-                    }
-                };
-                if open_now {
-                    open.push((pair, urgency(&ctx.traffic.geometry(a, b, &th))));
-                }
-            }
-            let Some(&((a, b), _)) = open
-                .iter()
-                .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)))
-            else {
+        for _ in 0..(2 * n + alerts.len() + 1) {
+            let Some((a, b)) = open.most_urgent() else {
                 break;
             };
             let space = super::collision_space(ctx, a, b);
-            let in_open: BTreeSet<usize> = open.iter().flat_map(|&((x, y), _)| [x, y]).collect();
             let eligible: Vec<bool> = space
                 .iter()
-                .map(|&u| in_open.contains(&u) && !ctx.commanded[u] && ctx.is_cooperative(u))
+                .map(|&u| open.has_member(u) && !ctx.commanded[u] && ctx.is_cooperative(u))
                 .collect();
             if !eligible.iter().any(|&e| e) {
                 given_up.insert((a, b));
+                open.remove((a, b));
                 continue;
             }
             let graph = ctx.network.graph.induced(&space);
@@ -414,6 +519,7 @@ impl CnResolver {
                 self.choose(ctx, &mut rollouts, &ranked, &open, coin, sp)
             };
             self.send(ctx, &mut rollouts, k, &plan, &space);
+            open.moved(ctx, &mut rollouts, &given_up, k, sp, &th);
             // Coordination: when the key node alone cannot keep the separation, the track that
             // binds its manoeuvre (the alert's other member, or whoever passes closest) moves
             // too, away from the key node's path where they come closest (TCAS's complementary
@@ -434,6 +540,7 @@ impl CnResolver {
                         });
                     let second = best_manoeuvre(ctx, &mut rollouts, other, Some(sense), sp);
                     self.send(ctx, &mut rollouts, other, &second, &space);
+                    open.moved(ctx, &mut rollouts, &given_up, other, sp, &th);
                 }
             }
         }
@@ -448,7 +555,7 @@ impl CnResolver {
         ctx: &Decide<'_>,
         rollouts: &mut Rollouts,
         ranked: &[usize],
-        open: &[((usize, usize), Real)],
+        open: &OpenAlerts,
         coin: Option<Sense>,
         sp: Real,
     ) -> (usize, Verified) {
@@ -457,19 +564,8 @@ impl CnResolver {
         for &k in ranked {
             let v = best_manoeuvre(ctx, rollouts, k, coin, sp);
             let bounds = Bounds::of(&v.path);
-            let partners: Vec<usize> = open
-                .iter()
-                .filter_map(|&((x, y), _)| {
-                    if x == k {
-                        Some(y)
-                    } else if y == k {
-                        Some(x)
-                    } else {
-                        None
-                    }
-                })
-                .collect();
-            let cleared = partners
+            let cleared = open
+                .partners(k)
                 .iter()
                 .filter(|&&j| {
                     rollouts.path(
