@@ -91,6 +91,8 @@ pub struct Decide<'a> {
     /// traffic ([`crate::step::returns`]); the resolver sets it (the CN resolver's covering
     /// loop does).
     pub verify_returns: bool,
+    /// The resolver's kept paths, lent to the returns of this step.
+    pub(crate) paths: crate::resolve::cn::verify::SharedPaths,
 }
 
 impl<'a> Decide<'a> {
@@ -123,6 +125,7 @@ impl<'a> Decide<'a> {
             reversals: 0,
             key_nodes_in_alert: 0,
             verify_returns: false,
+            paths: Default::default(),
         }
     }
 

@@ -57,6 +57,8 @@ pub struct Decision {
     pub key_nodes_in_alert: usize,
     /// Whether the returns are verified by flying them ahead ([`returns`]).
     pub verify_returns: bool,
+    /// The resolver's kept paths for the return tests ([`crate::resolve::cn::verify::SharedPaths`]).
+    pub(crate) paths: crate::resolve::cn::verify::SharedPaths,
 }
 
 /// Detection: the threat network of `picture` and its traffic alerts (eq. 8-13), candidate
@@ -100,6 +102,7 @@ pub fn resolve(
         reversals: ctx.reversals,
         key_nodes_in_alert: ctx.key_nodes_in_alert,
         verify_returns: ctx.verify_returns,
+        paths: ctx.paths,
     }
 }
 
@@ -117,8 +120,14 @@ pub fn returns(
 ) {
     let mut ctx = Decide::new(params, picture, network);
     let steps = ((params.verify_horizon_s / params.step_s).ceil() as usize).max(1);
-    // The paths of the tracks near the returns, flown once for all of them.
-    let mut rollouts = crate::resolve::cn::verify::Rollouts::new(ctx.flights.len(), steps);
+    // The paths of the tracks near the returns, flown once for all of them, resumed from the
+    // resolver's where it lent them.
+    use crate::resolve::cn::verify::Rollouts;
+    let n = ctx.flights.len();
+    let mut rollouts = match decision.paths.take() {
+        Some(memory) => Rollouts::with_memory(n, steps, params, memory),
+        None => Rollouts::new(n, steps),
+    };
     for k in 0..ctx.flights.len() {
         if decision.commanded.get(k).copied().unwrap_or(false)
             || ctx.flights[k].mode != Mode::Avoid
@@ -133,6 +142,7 @@ pub fn returns(
         decision.returned.push(k);
     }
     decision.commands.append(&mut ctx.commands);
+    decision.paths.put(rollouts.into_memory());
 }
 
 /// Whether the return of track `k` keeps m·S from every track within the verification horizon,

@@ -467,7 +467,8 @@ impl CnResolver {
         let steps = ((params.verify_horizon_s / params.step_s).ceil() as usize).max(1);
         let n = ctx.flights.len();
         let th = AlertThresholds::from_params(params);
-        let mut rollouts = Rollouts::with_memory(n, steps, params, std::mem::take(&mut self.paths));
+        let mut rollouts =
+            Rollouts::with_memory(n, steps, params, self.paths.take().unwrap_or_default());
         let mut given_up: BTreeSet<(usize, usize)> = BTreeSet::new();
         // By collision space: a map, not a scan (the spaces of a dense step are many).
         let mut caches: std::collections::BTreeMap<Vec<usize>, KeyNodeCache> =
@@ -544,7 +545,8 @@ impl CnResolver {
                 }
             }
         }
-        self.paths = rollouts.into_memory();
+        self.paths.put(rollouts.into_memory());
+        ctx.paths = self.paths.lend();
     }
 
     /// Step 4 of the module doc: the candidate (in `ranked`, best key node first) whose verified

@@ -44,9 +44,9 @@ pub struct CnResolver {
     method: KeyNodeMethod,
     sense: SenseChoice,
     rng: ChaCha8Rng,
-    /// The covering loop's paths, kept for the next step (they change no decision:
-    /// [`verify::PathMemory`]).
-    paths: verify::PathMemory,
+    /// The covering loop's paths, kept for the returns and the next step (they change no
+    /// decision: [`verify::PathMemory`]).
+    paths: verify::SharedPaths,
 }
 
 impl CnResolver {
@@ -59,7 +59,7 @@ impl CnResolver {
             method,
             sense: SenseChoice::Objective,
             rng,
-            paths: verify::PathMemory::default(),
+            paths: verify::SharedPaths::new(),
         }
     }
 

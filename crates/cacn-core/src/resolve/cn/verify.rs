@@ -417,6 +417,72 @@ pub fn command_key(commands: &[Command]) -> CommandKey {
     key
 }
 
+/// A resolver's [`PathMemory`] lent to the rest of its step: the covering loop hands it to
+/// [`crate::step::returns`] through the decision, whose return tests fly the same neighbours
+/// (their paths of this step already kept) and keep the returned tracks' paths for the next.
+/// A clone is a copy of the memory, not a second handle on it, so two resolvers never share
+/// one; two decisions compare equal whatever their handles hold (it changes none of them).
+#[derive(Default)]
+pub struct SharedPaths(Option<std::sync::Arc<std::sync::Mutex<PathMemory>>>);
+
+impl SharedPaths {
+    /// A memory of its own, empty.
+    pub fn new() -> Self {
+        Self(Some(std::sync::Arc::default()))
+    }
+
+    /// A second handle on the same memory, for the decision of this step.
+    pub fn lend(&self) -> Self {
+        Self(self.0.clone())
+    }
+
+    /// The memory, taken out (empty if none or if another holder took it).
+    pub fn take(&self) -> Option<PathMemory> {
+        let m = self.0.as_ref()?;
+        Some(std::mem::take(
+            &mut *m.lock().unwrap_or_else(std::sync::PoisonError::into_inner),
+        ))
+    }
+
+    /// Puts `memory` back.
+    pub fn put(&self, memory: PathMemory) {
+        if let Some(m) = &self.0 {
+            *m.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = memory;
+        }
+    }
+}
+
+impl Clone for SharedPaths {
+    fn clone(&self) -> Self {
+        match &self.0 {
+            None => Self(None),
+            Some(m) => {
+                let copy = m
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner)
+                    .clone();
+                Self(Some(std::sync::Arc::new(std::sync::Mutex::new(copy))))
+            }
+        }
+    }
+}
+
+impl PartialEq for SharedPaths {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for SharedPaths {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() {
+            "SharedPaths(lent)"
+        } else {
+            "SharedPaths(none)"
+        })
+    }
+}
+
 /// The distances of one track's candidate commands: per command, (track, its generation, the
 /// distance to its path) in ascending track order.
 type Misses = rustc_hash::FxHashMap<CommandKey, Vec<(u32, u32, Real)>>;
