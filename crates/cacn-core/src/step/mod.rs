@@ -125,7 +125,7 @@ pub fn returns(
     use crate::resolve::cn::verify::Rollouts;
     let n = ctx.flights.len();
     let mut rollouts = match decision.paths.take() {
-        Some(memory) => Rollouts::with_memory(n, steps, params, memory),
+        Some(memory) => Rollouts::with_memory(n, steps, ctx.t, params, memory),
         None => Rollouts::new(n, steps),
     };
     for k in 0..ctx.flights.len() {

@@ -467,8 +467,13 @@ impl CnResolver {
         let steps = ((params.verify_horizon_s / params.step_s).ceil() as usize).max(1);
         let n = ctx.flights.len();
         let th = AlertThresholds::from_params(params);
-        let mut rollouts =
-            Rollouts::with_memory(n, steps, params, self.paths.take().unwrap_or_default());
+        let mut rollouts = Rollouts::with_memory(
+            n,
+            steps,
+            ctx.t,
+            params,
+            self.paths.take().unwrap_or_default(),
+        );
         let mut given_up: BTreeSet<(usize, usize)> = BTreeSet::new();
         // By collision space: a map, not a scan (the spaces of a dense step are many).
         let mut caches: std::collections::BTreeMap<Vec<usize>, KeyNodeCache> =

@@ -104,24 +104,24 @@ fn flight_bits(f: &Flight) -> [u64; 23] {
 /// A kept path and where it can be resumed from.
 #[derive(Debug, Clone)]
 struct Kept {
-    /// The state the path was flown from.
-    at: [u64; 23],
-    /// The state after its first step, re-planned (`None` when it arrived in it).
-    next: Option<[u64; 23]>,
-    /// The state after its last step, to fly one step more from.
+    /// The state the path was flown from, and when (s).
+    at: Flight,
+    t: Real,
+    /// The state after its last step, to fly on from.
     end: Flight,
     /// Whether arrival ended it before the horizon.
     ended: bool,
+    /// The path (empty while lent to a [`Rollouts`]).
     path: Path,
 }
 
 /// The paths of cooperative tracks flown at one decision, kept for the next by track index.
-/// A track flying its intent between two decisions is, at the next, in the state its path had
-/// after one step (the vehicles fly the same guidance, [`Flight::plan_step`]): its new path is
-/// the old one less its first sample plus one step more, two steps of guidance instead of a
-/// horizon's. Whether that holds is checked bit for bit on the whole state, never assumed: a
-/// track commanded, re-sensed or re-ordered since is flown whole. Decisions are the same with
-/// or without it.
+/// A track flying its intent between two decisions m steps apart is, at the second, in the
+/// state its path had after m steps (the vehicles fly the same guidance,
+/// [`Flight::plan_step`]): its new path is the old one less its first m samples plus m steps
+/// more, 2m steps of guidance instead of a horizon's. Whether that holds is checked bit for bit
+/// on the whole state, never assumed: a track commanded, re-sensed or re-ordered since is flown
+/// whole. Decisions are the same with or without it.
 #[derive(Debug, Clone, Default)]
 pub struct PathMemory {
     /// The parameters and horizon the paths were flown with (any change forgets them all).
@@ -144,53 +144,53 @@ impl PathMemory {
         self.kept.resize(n, None);
     }
 
-    /// [`fly_ahead`] of `flight`, track `k`, for the prepared horizon, resumed from the path
-    /// kept for it where its state is the one that path foresaw.
-    fn fly(&mut self, k: usize, flight: &Flight, params: &Params) -> Path {
+    /// [`fly_ahead`] of `flight`, track `k`, at time `t`, for the prepared horizon: resumed
+    /// from the path kept for it where its state is the one that path foresaw, and lent out
+    /// (handed back by [`PathMemory::restore`]).
+    fn fly(&mut self, k: usize, flight: &Flight, t: Real, params: &Params) -> Path {
         let steps = self.steps;
         if flight.mode == Mode::Arrived {
             self.kept[k] = None;
             return vec![flight.pos];
         }
         let bits = flight_bits(flight);
-        if let Some(kept) = self.kept[k].as_mut() {
-            if kept.at == bits {
-                return kept.path.clone();
+        if let Some(kept) = self.kept[k].as_mut().filter(|x| !x.path.is_empty()) {
+            if flight_bits(&kept.at) == bits {
+                return std::mem::take(&mut kept.path);
             }
-            if kept.next == Some(bits) && kept.path.len() >= 2 {
-                kept.path.remove(0);
-                if !kept.ended {
-                    match step_ahead(&mut kept.end, params) {
-                        Ahead::Moved(p) => kept.path.push(p),
-                        Ahead::Arrived(goal) => {
-                            kept.path.push(goal);
-                            kept.ended = true;
+            let m = ((t - kept.t) / params.step_s).round();
+            if m >= 1.0 && m < kept.path.len() as Real {
+                let m = m as usize;
+                let mut f = kept.at;
+                let reached = (0..m).all(|_| matches!(step_ahead(&mut f, params), Ahead::Moved(_)));
+                if reached && flight_bits(&f) == bits {
+                    kept.path.drain(..m);
+                    for _ in 0..m {
+                        if kept.ended {
+                            break;
+                        }
+                        match step_ahead(&mut kept.end, params) {
+                            Ahead::Moved(p) => kept.path.push(p),
+                            Ahead::Arrived(goal) => {
+                                kept.path.push(goal);
+                                kept.ended = true;
+                            }
                         }
                     }
+                    kept.at = *flight;
+                    kept.t = t;
+                    self.resumed += 1;
+                    return std::mem::take(&mut kept.path);
                 }
-                let mut f = *flight;
-                kept.next = match step_ahead(&mut f, params) {
-                    Ahead::Moved(_) => Some(flight_bits(&f)),
-                    Ahead::Arrived(_) => None,
-                };
-                kept.at = bits;
-                self.resumed += 1;
-                return kept.path.clone();
             }
         }
         let mut f = *flight;
         let mut path = Vec::with_capacity(steps + 1);
         path.push(f.pos);
-        let mut next = None;
         let mut ended = false;
-        for i in 0..steps {
+        for _ in 0..steps {
             match step_ahead(&mut f, params) {
-                Ahead::Moved(p) => {
-                    path.push(p);
-                    if i == 0 {
-                        next = Some(flight_bits(&f));
-                    }
-                }
+                Ahead::Moved(p) => path.push(p),
                 Ahead::Arrived(goal) => {
                     path.push(goal);
                     ended = true;
@@ -199,13 +199,27 @@ impl PathMemory {
             }
         }
         self.kept[k] = Some(Kept {
-            at: bits,
-            next,
+            at: *flight,
+            t,
             end: f,
             ended,
-            path: path.clone(),
+            path: Vec::new(),
         });
         path
+    }
+
+    /// Takes back the path of track `k` lent by [`PathMemory::fly`].
+    fn restore(&mut self, k: usize, path: Path) {
+        if let Some(kept) = self.kept.get_mut(k).and_then(Option::as_mut) {
+            kept.path = path;
+        }
+    }
+
+    /// Forgets track `k` (its intent changed).
+    fn forget(&mut self, k: usize) {
+        if let Some(x) = self.kept.get_mut(k) {
+            *x = None;
+        }
     }
 }
 
@@ -510,6 +524,8 @@ pub struct Rollouts {
     kept: usize,
     /// The paths of the last decision ([`PathMemory`]).
     memory: PathMemory,
+    /// The time of the decision (s).
+    t: Real,
 }
 
 impl Rollouts {
@@ -523,21 +539,34 @@ impl Rollouts {
             misses: rustc_hash::FxHashMap::default(),
             kept: 0,
             memory: PathMemory::default(),
+            t: 0.0,
         }
     }
 
-    /// [`Rollouts::new`] for `params`, resuming the paths of the last decision kept in
-    /// `memory` (handed back by [`Rollouts::into_memory`]).
-    pub fn with_memory(n: usize, steps: usize, params: &Params, mut memory: PathMemory) -> Self {
+    /// [`Rollouts::new`] for a decision at time `t` (s) with `params`, resuming the paths of
+    /// the last decision kept in `memory` (handed back by [`Rollouts::into_memory`]).
+    pub fn with_memory(
+        n: usize,
+        steps: usize,
+        t: Real,
+        params: &Params,
+        mut memory: PathMemory,
+    ) -> Self {
         memory.prepare(n, params, steps);
         Self {
             memory,
+            t,
             ..Self::new(n, steps)
         }
     }
 
     /// The paths of this decision, for the next.
-    pub fn into_memory(self) -> PathMemory {
+    pub fn into_memory(mut self) -> PathMemory {
+        for (k, p) in self.paths.iter_mut().enumerate() {
+            if let Some(p) = p.take() {
+                self.memory.restore(k, p);
+            }
+        }
         self.memory
     }
 
@@ -611,7 +640,7 @@ impl Rollouts {
         let steps = self.steps;
         if self.paths[k].is_none() {
             let p = if cooperative && traffic.active[k] && self.memory.steps == steps {
-                self.memory.fly(k, &flights[k], params)
+                self.memory.fly(k, &flights[k], self.t, params)
             } else {
                 path_of(k, flights, traffic, cooperative, params, steps)
             };
@@ -652,6 +681,7 @@ impl Rollouts {
         if let Some(g) = self.generations.get_mut(k) {
             *g = g.wrapping_add(1);
         }
+        self.memory.forget(k);
         if let Some(m) = self.misses.remove(&k) {
             self.kept -= m.values().map(Vec::len).sum::<usize>();
         }
@@ -808,10 +838,18 @@ mod tests {
                     &p,
                 );
             }
-            let whole = fly_ahead(&f, &p, steps);
-            let kept = memory.fly(0, &f, &p);
-            assert_eq!(bits(&kept), bits(&whole), "step {t}");
-
+            // Asked at every step, then every third step from 40 s on (a track that leaves
+            // the decisions for a while and comes back).
+            if t < 40 || t % 3 == 0 {
+                let whole = fly_ahead(&f, &p, steps);
+                let kept = memory.fly(0, &f, t as Real, &p);
+                assert_eq!(bits(&kept), bits(&whole), "step {t}");
+                // Asked twice in one decision: the same path.
+                memory.restore(0, kept);
+                let again = memory.fly(0, &f, t as Real, &p);
+                assert_eq!(bits(&again), bits(&whole), "step {t}");
+                memory.restore(0, again);
+            }
             if f.mode == Mode::Arrived {
                 break;
             }
@@ -820,8 +858,8 @@ mod tests {
                 f.mode = Mode::Arrived;
             }
         }
-        // Every step but the first, the one after the command and the arrival resumed.
-        assert!(memory.resumed > 60, "{}", memory.resumed);
+        // Every decision but the first, the one after the command and the arrival resumed.
+        assert!(memory.resumed > 45, "{}", memory.resumed);
     }
 
     fn east(z: Real) -> Flight {
