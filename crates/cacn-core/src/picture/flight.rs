@@ -135,6 +135,9 @@ impl Flight {
     /// Sets heading and pitch for the coming step from the mode (nominal guidance, the
     /// command, or the return), within the pitch bound, the pitch-rate limit, the floor and the
     /// ceiling. Switches `Return` to `Cruise` once the route's altitude is regained.
+    ///
+    /// Reads of `params` only what [`model_key`] holds: a path kept for resuming
+    /// (`resolve::cn::verify::PathMemory`) is trusted while that key is unchanged.
     pub fn plan_step(&mut self, params: &Params) {
         if self.mode == Mode::Arrived {
             return;
@@ -268,6 +271,22 @@ fn asin_or_zero(x: Real) -> Real {
 /// sin(x), without the libm call at ±0, where it is ±0 exactly.
 fn sin_or_zero(x: Real) -> Real {
     if x == 0.0 { x } else { x.sin() }
+}
+
+/// The parameters the flight model reads ([`Flight::plan_step`], [`Flight::pitch_for`] and the
+/// arrival of a path flown ahead), bit for bit: two parameter sets with the same key fly every
+/// flight the same. Whoever makes the model read another parameter adds it here.
+pub fn model_key(params: &Params) -> [u64; 8] {
+    [
+        params.step_s.to_bits(),
+        params.separation_m.to_bits(),
+        params.min_altitude_m.to_bits(),
+        params.max_altitude_m.to_bits(),
+        params.pitch_max_rad.to_bits(),
+        params.pitch_rate_max_rad_s.to_bits(),
+        u64::from(params.vz_max_mps.is_some()),
+        params.vz_max_mps.map_or(0, Real::to_bits),
+    ]
 }
 
 /// Velocity from speed, heading and pitch (eq. 1).

@@ -36,7 +36,7 @@ mod traffic;
 
 pub use command::{Command, Mode, Sense, VerticalCommand};
 pub use event::{Event, EventKind};
-pub use flight::{Commanded, Flight, velocity_of};
+pub use flight::{Commanded, Flight, model_key, velocity_of};
 pub use traffic::Traffic;
 
 use crate::math::{Real, Vec3};

@@ -434,6 +434,9 @@ impl Surroundings {
         let max_rate = (uav.speed * params.pitch_max_rad.sin()).max(Real::MIN_POSITIVE);
         let t_cpa = self.intruder.map_or(0.0, |(_, g)| g.cpa.t_cpa);
         let mut best: Option<(Cut, Profile)> = None;
+        // The windows of each speed, computed once for the whole search.
+        let level_windows = self.windows(uav, uav.speed, params);
+        let mut during_windows: Vec<(u64, Vec<Option<(Real, Real)>>)> = Vec::new();
         'search: for &target in &levels {
             let spec_rate = ((target - z_k).abs() / t_cpa.max(params.step_s))
                 .clamp(1e-3_f64.min(max_rate), max_rate);
@@ -450,7 +453,20 @@ impl Surroundings {
                         rate,
                         delay,
                     };
-                    let cut = self.profile_cut(uav, &p, gap, params);
+                    let vh = (uav.speed * uav.speed - p.rate * p.rate).max(0.0).sqrt();
+                    let during = if (p.target - p.z0).abs() > LEVEL_TIE_M {
+                        let at = match during_windows.iter().position(|(v, _)| *v == vh.to_bits()) {
+                            Some(at) => at,
+                            None => {
+                                during_windows.push((vh.to_bits(), self.windows(uav, vh, params)));
+                                during_windows.len() - 1
+                            }
+                        };
+                        Some(during_windows[at].1.as_slice())
+                    } else {
+                        None
+                    };
+                    let cut = self.profile_cut_in(&p, gap, &level_windows, during);
                     if best.is_none_or(|(b, _)| cut.less_than(&b)) {
                         best = Some((cut, p));
                     }
@@ -487,27 +503,47 @@ impl Surroundings {
     /// then sets the depth of every profile alike, and only the time spent inside tells a
     /// climb that leaves the zone at once from one that lingers.
     fn profile_cut(&self, uav: &Flight, p: &Profile, gap: Real, params: &Params) -> Cut {
+        let level = self.windows(uav, uav.speed, params);
+        let vh = (uav.speed * uav.speed - p.rate * p.rate).max(0.0).sqrt();
+        let during = ((p.target - p.z0).abs() > LEVEL_TIE_M).then(|| self.windows(uav, vh, params));
+        self.profile_cut_in(p, gap, &level, during.as_deref())
+    }
+
+    /// Per constraint, when the key UAV flying `uav`'s heading at horizontal speed `speed` is
+    /// within the protected radius of it over the network horizon (the windows of
+    /// [`Surroundings::profile_cut`], the same for every profile of one speed: computed once
+    /// per speed by the search in time).
+    fn windows(&self, uav: &Flight, speed: Real, params: &Params) -> Vec<Option<(Real, Real)>> {
         let radius = params.dmod_m.max(params.separation_m) * params.margin;
         let horizon = params.t_net();
-        let moving = (p.target - p.z0).abs() > LEVEL_TIE_M;
-        let vh = (uav.speed * uav.speed - p.rate * p.rate).max(0.0).sqrt();
         let (sh, ch) = uav.heading.sin_cos();
         let flat = |x: Vec3| Vec3::new(x.x, x.y, 0.0);
-        let mut worst: Real = 0.0;
-        let mut seconds: Real = 0.0;
-        for c in &self.constraints {
-            let r = flat(c.pos - uav.pos);
-            let window = |speed: Real| {
+        self.constraints
+            .iter()
+            .map(|c| {
                 interval_within(
-                    r,
+                    flat(c.pos - uav.pos),
                     flat(c.vel) - Vec3::new(ch * speed, sh * speed, 0.0),
                     radius,
                     horizon,
                 )
-            };
-            let level = window(uav.speed);
-            let during = if moving { window(vh) } else { None };
-            let (t_in, t_out) = match (level, during) {
+            })
+            .collect()
+    }
+
+    /// [`Surroundings::profile_cut`] with its windows given: `level` at the UAV's speed,
+    /// `during` at its speed while it climbs or descends (`None` when `p` holds the level).
+    fn profile_cut_in(
+        &self,
+        p: &Profile,
+        gap: Real,
+        level: &[Option<(Real, Real)>],
+        during: Option<&[Option<(Real, Real)>]>,
+    ) -> Cut {
+        let mut worst: Real = 0.0;
+        let mut seconds: Real = 0.0;
+        for (i, c) in self.constraints.iter().enumerate() {
+            let (t_in, t_out) = match (level[i], during.and_then(|d| d[i])) {
                 (Some(a), Some(b)) => (a.0.min(b.0), a.1.max(b.1)),
                 (Some(a), None) | (None, Some(a)) => a,
                 (None, None) => continue,

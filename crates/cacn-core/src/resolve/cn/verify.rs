@@ -124,8 +124,9 @@ struct Kept {
 /// whole. Decisions are the same with or without it.
 #[derive(Debug, Clone, Default)]
 pub struct PathMemory {
-    /// The parameters and horizon the paths were flown with (any change forgets them all).
-    params: String,
+    /// The flight model's parameters and the horizon the paths were flown with (any change
+    /// forgets them all).
+    params: [u64; 8],
     steps: usize,
     kept: Vec<Option<Kept>>,
     /// How many paths were resumed rather than flown whole.
@@ -135,7 +136,7 @@ pub struct PathMemory {
 impl PathMemory {
     /// Ready for a decision over `n` tracks with `params` and a horizon of `steps`.
     fn prepare(&mut self, n: usize, params: &Params, steps: usize) {
-        let key = format!("{params:?}");
+        let key = crate::picture::model_key(params);
         if key != self.params || steps != self.steps {
             self.kept.clear();
             self.params = key;
