@@ -9,7 +9,7 @@
 
 use cacn::bench::{BenchOptions, run};
 use cacn::network::BroadPhase;
-use cacn::params::{CnOptions, EligibleRule};
+use cacn::params::EligibleRule;
 
 fn digest_on(threads: usize, o: &BenchOptions) -> (u64, usize) {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -40,20 +40,17 @@ fn one_and_two_threads_fly_the_same() {
 #[test]
 fn two_threads_fly_the_thin_layer_as_one() {
     // One layer 10 m thick at 20 UAVs per km²: the network percolates, every pair is level.
-    // The first loop resolves: the phases on the pool are what this checks (the resolver runs
-    // on the caller's thread), and the covering loop's first step in a percolated layer flies
-    // every candidate of thousands of alerts ahead (docs/performance.md).
+    // The default resolver, the covering loop, whose first step resolves thousands of alerts
+    // with the paths it keeps and resumes (on the caller's thread; the phases on the pool
+    // are around it).
     let o = BenchOptions {
         uavs: 10_000,
         steps: 3,
         density_per_km2: 20.0,
         altitude_m: (95.0, 105.0),
         speed_mps: 15.0,
-        cn: CnOptions {
-            eligible: EligibleRule::Space,
-            ..CnOptions::default()
-        },
         ..BenchOptions::default()
     };
+    assert_eq!(o.cn.eligible, EligibleRule::Alert);
     assert_eq!(digest_on(1, &o).0, digest_on(2, &o).0);
 }
