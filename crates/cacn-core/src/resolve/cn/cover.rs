@@ -439,6 +439,56 @@ impl OpenAlerts {
         }
     }
 
+    /// The first look at every alert of the step, as [`OpenAlerts::refresh`] of each would
+    /// give: the paths of their tracks flown, and their verdicts and urgencies taken, on the
+    /// pool where there is one (each is the work of its own track or pair).
+    fn fill(
+        &mut self,
+        ctx: &Decide<'_>,
+        rollouts: &mut Rollouts,
+        alerts: &[(usize, usize)],
+        sp: Real,
+        th: &AlertThresholds,
+    ) {
+        let movable = |u: usize| !ctx.commanded[u] && ctx.is_cooperative(u);
+        let pairs: Vec<(usize, usize)> = alerts
+            .iter()
+            .copied()
+            .filter(|&(a, b)| movable(a) || movable(b))
+            .collect();
+        let mut members: Vec<usize> = pairs.iter().flat_map(|&(a, b)| [a, b]).collect();
+        members.sort_unstable();
+        members.dedup();
+        let cooperative = ctx.cooperative;
+        rollouts.prefetch(
+            &members,
+            ctx.flights,
+            ctx.traffic,
+            |u| cooperative.get(u).copied().unwrap_or(true),
+            ctx.params,
+        );
+        let volume = ctx.params.protected_volume();
+        let traffic: &crate::picture::Traffic = ctx.traffic;
+        let flown: &Rollouts = rollouts;
+        let found = crate::par::map(pairs.len(), |i| {
+            let (a, b) = pairs[i];
+            let open = flown.closer_than(a, b, volume, sp).unwrap_or(true);
+            open.then(|| urgency(&traffic.geometry(a, b, th)))
+        });
+        for (pair, u) in pairs.into_iter().zip(found) {
+            let (a, b) = pair;
+            let generations = (rollouts.generation(a), rollouts.generation(b));
+            self.verdicts
+                .insert(pair, (generations.0, generations.1, u.is_some()));
+            if let Some(u) = u {
+                self.order.insert(ByUrgency(u, pair));
+                self.urgency.insert(pair, u);
+                self.partners[a].push(b);
+                self.partners[b].push(a);
+            }
+        }
+    }
+
     /// Track `k` was commanded: its alerts (the network's, re-predicted) are looked at again;
     /// the others depend on other tracks only and stand.
     fn moved(
@@ -484,9 +534,7 @@ impl CnResolver {
         // (scanning every alert at every pass made a dense step quadratic in its alerts).
         let mut open = OpenAlerts::new(n);
         let alerts: Vec<(usize, usize)> = ctx.network.alerts.iter().copied().collect();
-        for &pair in &alerts {
-            open.refresh(ctx, &mut rollouts, &given_up, pair, sp, &th);
-        }
+        open.fill(ctx, &mut rollouts, &alerts, sp, &th);
         ctx.verify_returns = true;
         // Each pass commands a track or gives up on an alert: at most n + alerts passes.
         for _ in 0..(2 * n + alerts.len() + 1) {

@@ -436,7 +436,7 @@ impl Surroundings {
         let mut best: Option<(Cut, Profile)> = None;
         // The windows of each speed, computed once for the whole search.
         let level_windows = self.windows(uav, uav.speed, params);
-        let mut during_windows: Vec<(u64, Vec<Option<(Real, Real)>>)> = Vec::new();
+        let mut during_windows: Vec<(u64, Windows)> = Vec::new();
         'search: for &target in &levels {
             let spec_rate = ((target - z_k).abs() / t_cpa.max(params.step_s))
                 .clamp(1e-3_f64.min(max_rate), max_rate);
@@ -513,7 +513,7 @@ impl Surroundings {
     /// within the protected radius of it over the network horizon (the windows of
     /// [`Surroundings::profile_cut`], the same for every profile of one speed: computed once
     /// per speed by the search in time).
-    fn windows(&self, uav: &Flight, speed: Real, params: &Params) -> Vec<Option<(Real, Real)>> {
+    fn windows(&self, uav: &Flight, speed: Real, params: &Params) -> Windows {
         let radius = params.dmod_m.max(params.separation_m) * params.margin;
         let horizon = params.t_net();
         let (sh, ch) = uav.heading.sin_cos();
@@ -580,6 +580,10 @@ impl Surroundings {
         }
     }
 }
+
+/// Per constraint of a [`Surroundings`], the time window (s) within the protected radius of it,
+/// if any ([`Surroundings::profile_cut`]).
+type Windows = Vec<Option<(Real, Real)>>;
 
 /// How far a profile of the key UAV cuts into the protected zones it meets
 /// ([`Surroundings::profile_cut`]).

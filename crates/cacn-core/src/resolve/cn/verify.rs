@@ -149,63 +149,8 @@ impl PathMemory {
     /// from the path kept for it where its state is the one that path foresaw, and lent out
     /// (handed back by [`PathMemory::restore`]).
     fn fly(&mut self, k: usize, flight: &Flight, t: Real, params: &Params) -> Path {
-        let steps = self.steps;
-        if flight.mode == Mode::Arrived {
-            self.kept[k] = None;
-            return vec![flight.pos];
-        }
-        let bits = flight_bits(flight);
-        if let Some(kept) = self.kept[k].as_mut().filter(|x| !x.path.is_empty()) {
-            if flight_bits(&kept.at) == bits {
-                return std::mem::take(&mut kept.path);
-            }
-            let m = ((t - kept.t) / params.step_s).round();
-            if m >= 1.0 && m < kept.path.len() as Real {
-                let m = m as usize;
-                let mut f = kept.at;
-                let reached = (0..m).all(|_| matches!(step_ahead(&mut f, params), Ahead::Moved(_)));
-                if reached && flight_bits(&f) == bits {
-                    kept.path.drain(..m);
-                    for _ in 0..m {
-                        if kept.ended {
-                            break;
-                        }
-                        match step_ahead(&mut kept.end, params) {
-                            Ahead::Moved(p) => kept.path.push(p),
-                            Ahead::Arrived(goal) => {
-                                kept.path.push(goal);
-                                kept.ended = true;
-                            }
-                        }
-                    }
-                    kept.at = *flight;
-                    kept.t = t;
-                    self.resumed += 1;
-                    return std::mem::take(&mut kept.path);
-                }
-            }
-        }
-        let mut f = *flight;
-        let mut path = Vec::with_capacity(steps + 1);
-        path.push(f.pos);
-        let mut ended = false;
-        for _ in 0..steps {
-            match step_ahead(&mut f, params) {
-                Ahead::Moved(p) => path.push(p),
-                Ahead::Arrived(goal) => {
-                    path.push(goal);
-                    ended = true;
-                    break;
-                }
-            }
-        }
-        self.kept[k] = Some(Kept {
-            at: *flight,
-            t,
-            end: f,
-            ended,
-            path: Vec::new(),
-        });
+        let (path, resumed) = fly_slot(&mut self.kept[k], flight, t, params, self.steps);
+        self.resumed += usize::from(resumed);
         path
     }
 
@@ -222,6 +167,72 @@ impl PathMemory {
             *x = None;
         }
     }
+}
+
+/// [`PathMemory::fly`] on one slot of the memory: the path, and whether it was resumed.
+fn fly_slot(
+    slot: &mut Option<Kept>,
+    flight: &Flight,
+    t: Real,
+    params: &Params,
+    steps: usize,
+) -> (Path, bool) {
+    if flight.mode == Mode::Arrived {
+        *slot = None;
+        return (vec![flight.pos], false);
+    }
+    let bits = flight_bits(flight);
+    if let Some(kept) = slot.as_mut().filter(|x| !x.path.is_empty()) {
+        if flight_bits(&kept.at) == bits {
+            return (std::mem::take(&mut kept.path), false);
+        }
+        let m = ((t - kept.t) / params.step_s).round();
+        if m >= 1.0 && m < kept.path.len() as Real {
+            let m = m as usize;
+            let mut f = kept.at;
+            let reached = (0..m).all(|_| matches!(step_ahead(&mut f, params), Ahead::Moved(_)));
+            if reached && flight_bits(&f) == bits {
+                kept.path.drain(..m);
+                for _ in 0..m {
+                    if kept.ended {
+                        break;
+                    }
+                    match step_ahead(&mut kept.end, params) {
+                        Ahead::Moved(p) => kept.path.push(p),
+                        Ahead::Arrived(goal) => {
+                            kept.path.push(goal);
+                            kept.ended = true;
+                        }
+                    }
+                }
+                kept.at = *flight;
+                kept.t = t;
+                return (std::mem::take(&mut kept.path), true);
+            }
+        }
+    }
+    let mut f = *flight;
+    let mut path = Vec::with_capacity(steps + 1);
+    path.push(f.pos);
+    let mut ended = false;
+    for _ in 0..steps {
+        match step_ahead(&mut f, params) {
+            Ahead::Moved(p) => path.push(p),
+            Ahead::Arrived(goal) => {
+                path.push(goal);
+                ended = true;
+                break;
+            }
+        }
+    }
+    *slot = Some(Kept {
+        at: *flight,
+        t,
+        end: f,
+        ended,
+        path: Vec::new(),
+    });
+    (path, false)
 }
 
 /// A track known only by its position and velocity (non-cooperative traffic: no intent to
@@ -649,6 +660,52 @@ impl Rollouts {
             self.paths[k] = Some(p);
         }
         self.paths[k].as_ref().expect("flown above")
+    }
+
+    /// [`Rollouts::path`] of each track of `ks` (ascending, no repeats), the cooperative ones
+    /// the memory keeps flown on the pool where there is one: each path is its own track's
+    /// work, so the paths are the ones flown one by one.
+    pub fn prefetch(
+        &mut self,
+        ks: &[usize],
+        flights: &[Flight],
+        traffic: &Traffic,
+        cooperative: impl Fn(usize) -> bool + Sync,
+        params: &Params,
+    ) {
+        let steps = self.steps;
+        let kept = self.memory.steps == steps;
+        let pooled: Vec<usize> = ks
+            .iter()
+            .copied()
+            .filter(|&k| self.paths[k].is_none() && kept && cooperative(k) && traffic.active[k])
+            .collect();
+        if crate::par::on_pool(pooled.len(), 2048) {
+            let slots: Vec<std::sync::Mutex<Option<Kept>>> = pooled
+                .iter()
+                .map(|&k| std::sync::Mutex::new(self.memory.kept[k].take()))
+                .collect();
+            let t = self.t;
+            let flown = crate::par::map(pooled.len(), |i| {
+                let mut slot = slots[i]
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                let (path, resumed) = fly_slot(&mut slot, &flights[pooled[i]], t, params, steps);
+                let bounds = Bounds::of(&path);
+                (path, bounds, resumed)
+            });
+            for ((&k, slot), (path, bounds, resumed)) in pooled.iter().zip(slots).zip(flown) {
+                self.memory.kept[k] = slot
+                    .into_inner()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                self.memory.resumed += usize::from(resumed);
+                self.bounds[k] = bounds;
+                self.paths[k] = Some(path);
+            }
+        }
+        for &k in ks {
+            self.path(k, flights, traffic, cooperative(k), params);
+        }
     }
 
     /// The boxes of track `k`'s path ([`Bounds`]; empty if it has not been flown).
