@@ -329,7 +329,7 @@ pub fn protected_distance(a: &[Vec3], b: &[Vec3], volume: ProtectedVolume) -> Re
 /// instead of fifty segment approaches.
 const CHUNK: usize = 8;
 
-/// Time-aligned bounds of a path: for each run of [`CHUNK`] segments, the box of its samples.
+/// Time-aligned bounds of a path: for each run of 8 segments, the box of its samples.
 /// Between samples the motion is straight, so the box holds the path over that time; two
 /// paths whose boxes of the same time are apart cannot come closer than the boxes' gap then.
 #[derive(Debug, Clone, Default, PartialEq)]
