@@ -114,14 +114,20 @@ pub enum RateRule {
 #[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum EligibleRule {
-    /// The members of open alerts: an alert between a and b depends on a and b only, so a
-    /// UAV outside every alert cannot clear one and would only add a manoeuvre. Each candidate's
-    /// manoeuvre is verified by flying it ahead against all traffic, and the network chooses who
-    /// moves: the candidate whose verified manoeuvre clears the most alerts and adds the least
-    /// threat to the predicted network (eq. 16), key-node importance ranking the rest. The
-    /// default (docs/experiments.md measures it on held-out traffic).
+    /// The members of the alert being served, the most urgent one open: an alert between a
+    /// and b depends on a and b only, so a UAV outside it cannot clear it and would only add a
+    /// manoeuvre. Each candidate's manoeuvre is verified by flying it ahead against all
+    /// traffic, and the network chooses which of the two moves: the one whose verified
+    /// manoeuvre clears the most alerts and adds the least threat to the predicted network
+    /// (eq. 16), key-node importance in the collision space ranking them. The default
+    /// (docs/experiments.md measures it on held-out traffic).
     #[default]
     Alert,
+    /// The members of every open alert of the collision space (the covering loop's first
+    /// rule): a member of another alert, clearing more alerts at once, may be chosen first,
+    /// and a most urgent pair then waits while its neighbours' commands close its options
+    /// (docs/performance.md: the losses of a fresh thin layer). An ablation.
+    Open,
     /// Every UAV of the collision space that is not yet commanded (the first reading: a key
     /// node may be a bystander of the alert), with the loop of that reading. An ablation, and
     /// the paper preset's.

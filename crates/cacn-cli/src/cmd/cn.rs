@@ -36,10 +36,11 @@ pub struct CnArgs {
     /// Vertical rate: `ladder` (faster when the spec's rate cannot clear) or `spec` alone.
     #[arg(long, value_parser = RateRule::from_str, value_name = "ladder|spec", help_heading = "CN resolver")]
     pub rate: Option<RateRule>,
-    /// Key-node candidates: `alert` (members of open alerts, each manoeuvre verified by flying
-    /// it ahead, the network choosing who moves) or `space` (any UAV of the collision space,
-    /// the first reading).
-    #[arg(long, value_parser = EligibleRule::from_str, value_name = "alert|space", help_heading = "CN resolver")]
+    /// Key-node candidates: `alert` (the two members of the alert being served, each
+    /// manoeuvre verified by flying it ahead, the network choosing which moves), `open` (the
+    /// members of every open alert of the collision space, the covering loop's first rule) or
+    /// `space` (any UAV of the collision space, the first reading).
+    #[arg(long, value_parser = EligibleRule::from_str, value_name = "alert|open|space", help_heading = "CN resolver")]
     pub eligible: Option<EligibleRule>,
     /// Manoeuvres of the key UAV: `vertical` (a flight-level change, the paper's) or `3d` (a
     /// heading change beside it when no level change verifies).

@@ -254,8 +254,17 @@ impl<'a> Decide<'a> {
 
     /// Logs the choice of key node `k` in `space`; call before commanding it.
     pub fn record_key_node(&mut self, k: usize, method: &str, space: &[usize]) {
+        let in_alert = self.network.in_alert(k);
+        self.record_key_node_in(k, method, space, in_alert);
+    }
+
+    /// [`Self::record_key_node`] with whether `k` is in a traffic alert given: a track
+    /// commanded beside a key node (the covering loop's coordinated partner) is in alert in
+    /// the picture the choice was made on or in the one the key node's command made, which
+    /// may end the one alert or start the other before the partner's command is sent.
+    pub fn record_key_node_in(&mut self, k: usize, method: &str, space: &[usize], in_alert: bool) {
         self.key_nodes.push(k);
-        if self.network.in_alert(k) {
+        if in_alert {
             self.key_nodes_in_alert += 1;
         }
         self.events.push(Event {

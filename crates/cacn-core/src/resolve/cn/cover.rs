@@ -7,8 +7,9 @@
 //! clear one: it only adds a manoeuvre. Per step, while an alert is open (its two tracks, each
 //! flying its intent, are predicted to pass closer than m·S within the verification horizon):
 //! 1. take the most urgent open alert and its collision space (eq. 12);
-//! 2. the candidates are the members of open alerts in that space that take commands and have
-//!    not been commanded in this step;
+//! 2. the candidates are that alert's own members that take commands and have not been
+//!    commanded in this step (`--eligible open`, the ablation: the members of every open alert
+//!    of the space, which let a most urgent pair wait while its neighbours were commanded);
 //! 3. each candidate's manoeuvre is planned and verified by flying it ahead
 //!    ([`super::verify`]) against all traffic with the vehicle's own response: the cheapest
 //!    command that keeps m·S from everyone, else the one that passes farthest;
@@ -34,7 +35,7 @@ use super::verify::{
 use super::{CnResolver, SenseChoice};
 use crate::detect::AlertThresholds;
 use crate::math::{Real, horizontal};
-use crate::params::{ManoeuvreRule, ProtectedVolume};
+use crate::params::{EligibleRule, ManoeuvreRule, ProtectedVolume};
 use crate::picture::{Command, Mode, Sense, VerticalCommand};
 use crate::resolve::Decide;
 use crate::resolve::common::urgency;
@@ -542,9 +543,17 @@ impl CnResolver {
                 break;
             };
             let space = super::collision_space(ctx, a, b);
+            // The served alert's own members (`--eligible alert`), or every open alert's
+            // (`--eligible open`, the ablation).
+            let own_only = params.cn.eligible == EligibleRule::Alert;
             let eligible: Vec<bool> = space
                 .iter()
-                .map(|&u| open.has_member(u) && !ctx.commanded[u] && ctx.is_cooperative(u))
+                .map(|&u| {
+                    open.has_member(u)
+                        && (!own_only || u == a || u == b)
+                        && !ctx.commanded[u]
+                        && ctx.is_cooperative(u)
+                })
                 .collect();
             if !eligible.iter().any(|&e| e) {
                 given_up.insert((a, b));
@@ -572,30 +581,33 @@ impl CnResolver {
             } else {
                 self.choose(ctx, &mut rollouts, &ranked, &open, coin, sp)
             };
+            // Whether the partner coordinated below is in a traffic alert before the key node's
+            // command re-predicts the network (or after it, below).
+            let other = plan.closest.unwrap_or(if k == a { b } else { a });
+            let other_in_alert = ctx.network.in_alert(other);
             self.send(ctx, &mut rollouts, k, &plan, &space);
             open.moved(ctx, &mut rollouts, &given_up, k, sp, &th);
             // Coordination: when the key node alone cannot keep the separation, the track that
             // binds its manoeuvre (the alert's other member, or whoever passes closest) moves
             // too, away from the key node's path where they come closest (TCAS's complementary
             // senses, by geometry: a key node that holds its level has no sense to oppose).
-            if !plan.clears(sp) {
-                let other = plan.closest.unwrap_or(if k == a { b } else { a });
-                if other != k && !ctx.commanded[other] && ctx.is_cooperative(other) {
-                    rollouts.path(other, ctx.flights, ctx.traffic, true, params);
-                    let sense = rollouts
-                        .get(other)
-                        .and_then(|po| closest_sample(&plan.path, po).map(|i| (po, i)))
-                        .map_or(plan.vertical.sense.opposite(), |(po, i)| {
-                            if po[i].z < plan.path[i].z {
-                                Sense::Descend
-                            } else {
-                                Sense::Climb
-                            }
-                        });
-                    let second = best_manoeuvre(ctx, &mut rollouts, other, Some(sense), sp);
-                    self.send(ctx, &mut rollouts, other, &second, &space);
-                    open.moved(ctx, &mut rollouts, &given_up, other, sp, &th);
-                }
+            if !plan.clears(sp) && other != k && !ctx.commanded[other] && ctx.is_cooperative(other)
+            {
+                rollouts.path(other, ctx.flights, ctx.traffic, true, params);
+                let sense = rollouts
+                    .get(other)
+                    .and_then(|po| closest_sample(&plan.path, po).map(|i| (po, i)))
+                    .map_or(plan.vertical.sense.opposite(), |(po, i)| {
+                        if po[i].z < plan.path[i].z {
+                            Sense::Descend
+                        } else {
+                            Sense::Climb
+                        }
+                    });
+                let second = best_manoeuvre(ctx, &mut rollouts, other, Some(sense), sp);
+                let in_alert = other_in_alert || ctx.network.in_alert(other);
+                self.send_in(ctx, &mut rollouts, other, &second, &space, in_alert);
+                open.moved(ctx, &mut rollouts, &given_up, other, sp, &th);
             }
         }
         self.paths.put(rollouts.into_memory());
@@ -667,7 +679,21 @@ impl CnResolver {
         plan: &Verified,
         space: &[usize],
     ) {
-        ctx.record_key_node(k, self.method.as_str(), space);
+        let in_alert = ctx.network.in_alert(k);
+        self.send_in(ctx, rollouts, k, plan, space, in_alert);
+    }
+
+    /// [`Self::send`], whether `k` is in a traffic alert given.
+    fn send_in(
+        &mut self,
+        ctx: &mut Decide<'_>,
+        rollouts: &mut Rollouts,
+        k: usize,
+        plan: &Verified,
+        space: &[usize],
+        in_alert: bool,
+    ) {
+        ctx.record_key_node_in(k, self.method.as_str(), space, in_alert);
         if let Some(t) = plan.track_rad {
             ctx.command_track(k, t);
         }

@@ -94,7 +94,7 @@ impl Resolver for CnResolver {
     /// resolution flap.
     fn resolve(&mut self, ctx: &mut Decide<'_>) {
         let opts = ctx.params.cn;
-        if opts.eligible == EligibleRule::Alert {
+        if matches!(opts.eligible, EligibleRule::Alert | EligibleRule::Open) {
             self.cover(ctx);
             return;
         }
