@@ -1,5 +1,5 @@
 //! The covering loop of the CN resolver
-//! ([`EligibleRule::Alert`](crate::params::EligibleRule::Alert), docs/spec.md §7 revised):
+//! ([`EligibleRule::Alert`], docs/spec.md §7 revised):
 //! Algorithm 1's "while TA is issued" made to terminate and to serve every alert by one of its
 //! own members.
 //!
