@@ -10,7 +10,7 @@
 
 use crate::math::{Real, Vec3, horizontal};
 use crate::params::{Params, ProtectedVolume};
-use crate::picture::{Command, Flight, Mode, Traffic};
+use crate::picture::{Command, Flight, Mode, Traffic, VerticalCommand};
 
 /// The positions of one track at now and at each of the coming steps (`pos[i]` after i steps of
 /// Δt); shorter than the horizon when the track arrives (it then leaves the airspace).
@@ -69,35 +69,66 @@ fn step_ahead(f: &mut Flight, params: &Params) -> Ahead {
 }
 
 /// Every bit of a flight's state that its path depends on: two flights with the same bits fly
-/// the same path (`==` on floats would take −0 for +0 and never match a NaN).
+/// the same path (`==` on floats would take −0 for +0 and never match a NaN). The state is
+/// taken apart field by field, so a field added to [`Flight`] or its command does not compile
+/// here until it is added to the key.
 fn flight_bits(f: &Flight) -> [u64; 23] {
+    let Flight {
+        pos,
+        speed,
+        heading,
+        pitch,
+        pitch_flown,
+        track_override,
+        start,
+        goal,
+        mode,
+        command,
+        reversals,
+    } = *f;
     let v = |x: Vec3| [x.x.to_bits(), x.y.to_bits(), x.z.to_bits()];
-    let (p, s, g) = (v(f.pos), v(f.start), v(f.goal));
-    let c = f.command;
+    let (p, s, g) = (v(pos), v(start), v(goal));
+    let c = command.map(|c| {
+        let VerticalCommand {
+            sense,
+            target_z,
+            rate_mps,
+            intruder,
+            issued_at,
+        } = c;
+        [
+            sense as u64,
+            target_z.to_bits(),
+            rate_mps.to_bits(),
+            intruder.map_or(u64::MAX, |j| j as u64),
+            issued_at.to_bits(),
+        ]
+    });
+    let c = c.unwrap_or([0, 0, 0, u64::MAX, 0]);
     [
         p[0],
         p[1],
         p[2],
-        f.speed.to_bits(),
-        f.heading.to_bits(),
-        f.pitch.to_bits(),
-        f.pitch_flown.to_bits(),
-        u64::from(f.track_override.is_some()),
-        f.track_override.map_or(0, Real::to_bits),
+        speed.to_bits(),
+        heading.to_bits(),
+        pitch.to_bits(),
+        pitch_flown.to_bits(),
+        u64::from(track_override.is_some()),
+        track_override.map_or(0, Real::to_bits),
         s[0],
         s[1],
         s[2],
         g[0],
         g[1],
         g[2],
-        f.mode as u64,
-        u64::from(c.is_some()),
-        c.map_or(0, |c| c.sense as u64),
-        c.map_or(0, |c| c.target_z.to_bits()),
-        c.map_or(0, |c| c.rate_mps.to_bits()),
-        c.and_then(|c| c.intruder).map_or(u64::MAX, |j| j as u64),
-        c.map_or(0, |c| c.issued_at.to_bits()),
-        u64::from(f.reversals),
+        mode as u64,
+        u64::from(command.is_some()),
+        c[0],
+        c[1],
+        c[2],
+        c[3],
+        c[4],
+        u64::from(reversals),
     ]
 }
 
