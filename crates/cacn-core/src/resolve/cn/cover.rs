@@ -333,6 +333,11 @@ fn threat_change(ctx: &Decide<'_>, k: usize, v: &Verified) -> Real {
     after - now
 }
 
+/// Whether track `u` may still be commanded in this step.
+fn movable(ctx: &Decide<'_>, u: usize) -> bool {
+    !ctx.commanded[u] && ctx.is_cooperative(u)
+}
+
 /// An open alert's place in the order of the covering loop: most urgent first (eq. 13's
 /// modified tau, else the time of closest approach), then by pair.
 #[derive(Debug, Clone, Copy)]
@@ -417,8 +422,7 @@ impl OpenAlerts {
     ) {
         self.remove(pair);
         let (a, b) = pair;
-        let movable = |u: usize| !ctx.commanded[u] && ctx.is_cooperative(u);
-        if given_up.contains(&pair) || (!movable(a) && !movable(b)) {
+        if given_up.contains(&pair) || (!movable(ctx, a) && !movable(ctx, b)) {
             return;
         }
         let generations = (rollouts.generation(a), rollouts.generation(b));
@@ -432,12 +436,17 @@ impl OpenAlerts {
             }
         };
         if open_now {
-            let u = urgency(&ctx.traffic.geometry(a, b, th));
-            self.order.insert(ByUrgency(u, pair));
-            self.urgency.insert(pair, u);
-            self.partners[a].push(b);
-            self.partners[b].push(a);
+            self.open(pair, urgency(&ctx.traffic.geometry(a, b, th)));
         }
+    }
+
+    /// Puts `pair`, found open with urgency `u`, in the loop's order.
+    fn open(&mut self, pair: (usize, usize), u: Real) {
+        let (a, b) = pair;
+        self.order.insert(ByUrgency(u, pair));
+        self.urgency.insert(pair, u);
+        self.partners[a].push(b);
+        self.partners[b].push(a);
     }
 
     /// The first look at every alert of the step, as [`OpenAlerts::refresh`] of each would
@@ -451,21 +460,19 @@ impl OpenAlerts {
         sp: Real,
         th: &AlertThresholds,
     ) {
-        let movable = |u: usize| !ctx.commanded[u] && ctx.is_cooperative(u);
         let pairs: Vec<(usize, usize)> = alerts
             .iter()
             .copied()
-            .filter(|&(a, b)| movable(a) || movable(b))
+            .filter(|&(a, b)| movable(ctx, a) || movable(ctx, b))
             .collect();
         let mut members: Vec<usize> = pairs.iter().flat_map(|&(a, b)| [a, b]).collect();
         members.sort_unstable();
         members.dedup();
-        let cooperative = ctx.cooperative;
         rollouts.prefetch(
             &members,
             ctx.flights,
             ctx.traffic,
-            |u| cooperative.get(u).copied().unwrap_or(true),
+            |u| ctx.is_cooperative(u),
             ctx.params,
         );
         let volume = ctx.params.protected_volume();
@@ -482,10 +489,7 @@ impl OpenAlerts {
             self.verdicts
                 .insert(pair, (generations.0, generations.1, u.is_some()));
             if let Some(u) = u {
-                self.order.insert(ByUrgency(u, pair));
-                self.urgency.insert(pair, u);
-                self.partners[a].push(b);
-                self.partners[b].push(a);
+                self.open(pair, u);
             }
         }
     }
@@ -537,15 +541,15 @@ impl CnResolver {
         let alerts: Vec<(usize, usize)> = ctx.network.alerts.iter().copied().collect();
         open.fill(ctx, &mut rollouts, &alerts, sp, &th);
         ctx.verify_returns = true;
+        // The served alert's own members are the candidates (`--eligible alert`), or every
+        // open alert's of its space (`--eligible open`, the ablation).
+        let own_only = params.cn.eligible == EligibleRule::Alert;
         // Each pass commands a track or gives up on an alert: at most n + alerts passes.
         for _ in 0..(2 * n + alerts.len() + 1) {
             let Some((a, b)) = open.most_urgent() else {
                 break;
             };
             let space = super::collision_space(ctx, a, b);
-            // The served alert's own members (`--eligible alert`), or every open alert's
-            // (`--eligible open`, the ablation).
-            let own_only = params.cn.eligible == EligibleRule::Alert;
             let eligible: Vec<bool> = space
                 .iter()
                 .map(|&u| {
@@ -584,15 +588,14 @@ impl CnResolver {
             // Whether the partner coordinated below is in a traffic alert before the key node's
             // command re-predicts the network (or after it, below).
             let other = plan.closest.unwrap_or(if k == a { b } else { a });
-            let other_in_alert = ctx.network.in_alert(other);
+            let other_in_alert = !plan.clears(sp) && ctx.network.in_alert(other);
             self.send(ctx, &mut rollouts, k, &plan, &space);
             open.moved(ctx, &mut rollouts, &given_up, k, sp, &th);
             // Coordination: when the key node alone cannot keep the separation, the track that
             // binds its manoeuvre (the alert's other member, or whoever passes closest) moves
             // too, away from the key node's path where they come closest (TCAS's complementary
             // senses, by geometry: a key node that holds its level has no sense to oppose).
-            if !plan.clears(sp) && other != k && !ctx.commanded[other] && ctx.is_cooperative(other)
-            {
+            if !plan.clears(sp) && other != k && movable(ctx, other) {
                 rollouts.path(other, ctx.flights, ctx.traffic, true, params);
                 let sense = rollouts
                     .get(other)

@@ -27,19 +27,25 @@ pub fn fly_ahead(flight: &Flight, params: &Params, steps: usize) -> Path {
     let mut f = *flight;
     let mut out = Vec::with_capacity(steps + 1);
     out.push(f.pos);
-    if f.mode == Mode::Arrived {
-        return out;
+    if f.mode != Mode::Arrived {
+        fly_on(&mut f, &mut out, steps, params);
     }
+    out
+}
+
+/// Flies `f` on for at most `steps` steps of [`fly_ahead`]'s loop, each sample pushed on
+/// `path`; whether arrival ended it (`f` is then left at its last step before the goal).
+fn fly_on(f: &mut Flight, path: &mut Path, steps: usize, params: &Params) -> bool {
     for _ in 0..steps {
-        match step_ahead(&mut f, params) {
-            Ahead::Moved(p) => out.push(p),
+        match step_ahead(f, params) {
+            Ahead::Moved(p) => path.push(p),
             Ahead::Arrived(goal) => {
-                out.push(goal);
-                break;
+                path.push(goal);
+                return true;
             }
         }
     }
-    out
+    false
 }
 
 /// One step of [`fly_ahead`].
@@ -224,17 +230,8 @@ fn fly_slot(
             let reached = (0..m).all(|_| matches!(step_ahead(&mut f, params), Ahead::Moved(_)));
             if reached && flight_bits(&f) == bits {
                 kept.path.drain(..m);
-                for _ in 0..m {
-                    if kept.ended {
-                        break;
-                    }
-                    match step_ahead(&mut kept.end, params) {
-                        Ahead::Moved(p) => kept.path.push(p),
-                        Ahead::Arrived(goal) => {
-                            kept.path.push(goal);
-                            kept.ended = true;
-                        }
-                    }
+                if !kept.ended {
+                    kept.ended = fly_on(&mut kept.end, &mut kept.path, m, params);
                 }
                 kept.at = *flight;
                 kept.t = t;
@@ -245,17 +242,7 @@ fn fly_slot(
     let mut f = *flight;
     let mut path = Vec::with_capacity(steps + 1);
     path.push(f.pos);
-    let mut ended = false;
-    for _ in 0..steps {
-        match step_ahead(&mut f, params) {
-            Ahead::Moved(p) => path.push(p),
-            Ahead::Arrived(goal) => {
-                path.push(goal);
-                ended = true;
-                break;
-            }
-        }
-    }
+    let ended = fly_on(&mut f, &mut path, steps, params);
     *slot = Some(Kept {
         at: *flight,
         t,
@@ -682,7 +669,7 @@ impl Rollouts {
     ) -> &Path {
         let steps = self.steps;
         if self.paths[k].is_none() {
-            let p = if cooperative && traffic.active[k] && self.memory.steps == steps {
+            let p = if self.remembered(k, traffic, cooperative) {
                 self.memory.fly(k, &flights[k], self.t, params)
             } else {
                 path_of(k, flights, traffic, cooperative, params, steps)
@@ -691,6 +678,12 @@ impl Rollouts {
             self.paths[k] = Some(p);
         }
         self.paths[k].as_ref().expect("flown above")
+    }
+
+    /// Whether track `k`'s path comes from the memory ([`PathMemory`]): a cooperative track
+    /// in the airspace, with a memory prepared for this horizon.
+    fn remembered(&self, k: usize, traffic: &Traffic, cooperative: bool) -> bool {
+        cooperative && traffic.active[k] && self.memory.steps == self.steps
     }
 
     /// [`Rollouts::path`] of each track of `ks` (ascending, no repeats), the cooperative ones
@@ -705,11 +698,10 @@ impl Rollouts {
         params: &Params,
     ) {
         let steps = self.steps;
-        let kept = self.memory.steps == steps;
         let pooled: Vec<usize> = ks
             .iter()
             .copied()
-            .filter(|&k| self.paths[k].is_none() && kept && cooperative(k) && traffic.active[k])
+            .filter(|&k| self.paths[k].is_none() && self.remembered(k, traffic, cooperative(k)))
             .collect();
         if crate::par::on_pool(pooled.len(), 2048) {
             let slots: Vec<std::sync::Mutex<Option<Kept>>> = pooled
