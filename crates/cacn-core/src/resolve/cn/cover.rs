@@ -239,39 +239,57 @@ pub fn best_manoeuvre(
     };
     // Flown cheapest first: the first that clears is the answer (among those that clear the
     // cheapest wins, the first listed of equal cost), and none after it can be better, so the
-    // rest are not flown. When none clears, every option has been flown and the farthest is
-    // chosen in the listed order, as the tie tolerance makes that choice depend on the order.
+    // rest are not flown. An option that does not clear is dropped at the first track found
+    // closer than `sp` (the last one found first); only when none clears are the misses of all
+    // taken whole and the farthest chosen in the listed order, as the tie tolerance makes that
+    // choice depend on the order.
     let mut order: Vec<usize> = (0..options.len()).collect();
     order.sort_by(|&i, &j| cost(&options[i], 0.0).total_cmp(&cost(&options[j], 0.0)));
-    let mut flown: Vec<Option<Verified>> = vec![None; options.len()];
+    let mut flown: Vec<Option<Path>> = vec![None; options.len()];
+    let mut binding = None;
     for i in order {
         let c = options[i];
         let cmds = [Command::Vertical(c)];
         let path = fly_command(&uav, &cmds, params, steps);
-        let (min_distance_m, closest) = miss(rollouts, &cmds, &path);
-        let v = Verified {
-            vertical: c,
-            track_rad: None,
-            min_distance_m,
-            // The 3-D miss of a cylinder is flown only for the one kept (below).
-            min_distance_3d_m: min_distance_m,
-            closest,
-            cost: cost(&c, 0.0),
-            path,
-        };
-        if v.clears(sp) {
-            let d3 = miss_3d(rollouts, &v.path, v.min_distance_m);
-            best = Some(Verified {
-                min_distance_3d_m: d3,
-                ..v
-            });
-            break;
+        // Any hint makes the search stop at the first track closer than `sp`.
+        let hint = binding.or(near.first().copied());
+        match rollouts.miss_unless_closer(k, command_key(&cmds), &path, &near, zs, sp, hint) {
+            Ok((min_distance_m, closest)) => {
+                let d3 = miss_3d(rollouts, &path, min_distance_m);
+                best = Some(Verified {
+                    vertical: c,
+                    track_rad: None,
+                    min_distance_m,
+                    min_distance_3d_m: d3,
+                    closest,
+                    cost: cost(&c, 0.0),
+                    path,
+                });
+                break;
+            }
+            Err(j) => {
+                binding = Some(j);
+                flown[i] = Some(path);
+            }
         }
-        flown[i] = Some(v);
     }
     if best.is_none() {
-        for mut v in flown.into_iter().flatten() {
-            v.min_distance_3d_m = miss_3d(rollouts, &v.path, v.min_distance_m);
+        for (i, path) in flown.into_iter().enumerate() {
+            let Some(path) = path else {
+                continue;
+            };
+            let c = options[i];
+            let cmds = [Command::Vertical(c)];
+            let (min_distance_m, closest) = miss(rollouts, &cmds, &path);
+            let v = Verified {
+                vertical: c,
+                track_rad: None,
+                min_distance_m,
+                min_distance_3d_m: miss_3d(rollouts, &path, min_distance_m),
+                closest,
+                cost: cost(&c, 0.0),
+                path,
+            };
             consider(&mut best, v);
         }
     }

@@ -466,7 +466,12 @@ impl Surroundings {
                     } else {
                         None
                     };
-                    let cut = self.profile_cut_in(&p, gap, &level_windows, during);
+                    // A profile cutting deeper than the best so far cannot replace it.
+                    let bound = best.map(|(b, _)| b.depth + CUT_DEPTH_TIE_M);
+                    let Some(cut) = self.profile_cut_in(&p, gap, &level_windows, during, bound)
+                    else {
+                        continue;
+                    };
                     if best.is_none_or(|(b, _)| cut.less_than(&b)) {
                         best = Some((cut, p));
                     }
@@ -506,7 +511,8 @@ impl Surroundings {
         let level = self.windows(uav, uav.speed, params);
         let vh = (uav.speed * uav.speed - p.rate * p.rate).max(0.0).sqrt();
         let during = ((p.target - p.z0).abs() > LEVEL_TIE_M).then(|| self.windows(uav, vh, params));
-        self.profile_cut_in(p, gap, &level, during.as_deref())
+        self.profile_cut_in(p, gap, &level, during.as_deref(), None)
+            .expect("no bound, no cut-off")
     }
 
     /// Per constraint, when the key UAV flying `uav`'s heading at horizontal speed `speed` is
@@ -532,14 +538,17 @@ impl Surroundings {
     }
 
     /// [`Surroundings::profile_cut`] with its windows given: `level` at the UAV's speed,
-    /// `during` at its speed while it climbs or descends (`None` when `p` holds the level).
+    /// `during` at its speed while it climbs or descends (`None` when `p` holds the level);
+    /// `None` as soon as it is found deeper than `deeper_than` (m), which the search's best
+    /// profile so far makes a bound: such a profile can never be chosen.
     fn profile_cut_in(
         &self,
         p: &Profile,
         gap: Real,
         level: &[Option<(Real, Real)>],
         during: Option<&[Option<(Real, Real)>]>,
-    ) -> Cut {
+        deeper_than: Option<Real>,
+    ) -> Option<Cut> {
         let mut worst: Real = 0.0;
         let mut seconds: Real = 0.0;
         for (i, c) in self.constraints.iter().enumerate() {
@@ -573,11 +582,14 @@ impl Surroundings {
                 last = Some((at, d));
             }
             worst = worst.max(gap - min_d);
+            if deeper_than.is_some_and(|b| worst > b) {
+                return None;
+            }
         }
-        Cut {
+        Some(Cut {
             depth: worst,
             seconds,
-        }
+        })
     }
 }
 
@@ -595,11 +607,14 @@ struct Cut {
     seconds: Real,
 }
 
+/// Two cut depths closer than this (m) are equally deep ([`Cut::less_than`]).
+const CUT_DEPTH_TIE_M: Real = 1e-9;
+
 impl Cut {
     /// The order of the search: less deep first; among equally deep cuts, the shorter.
     fn less_than(&self, other: &Cut) -> bool {
-        self.depth < other.depth - 1e-9
-            || (self.depth <= other.depth + 1e-9 && self.seconds < other.seconds - 1e-6)
+        self.depth < other.depth - CUT_DEPTH_TIE_M
+            || (self.depth <= other.depth + CUT_DEPTH_TIE_M && self.seconds < other.seconds - 1e-6)
     }
 }
 

@@ -620,37 +620,92 @@ impl Rollouts {
         volume: ProtectedVolume,
         cap: Real,
     ) -> (Real, Option<usize>) {
+        match self.miss_unless_closer(k, key, path, near, volume, cap, None) {
+            Ok(miss) => miss,
+            Err(_) => unreachable!("without a stop, every distance is taken"),
+        }
+    }
+
+    /// [`Rollouts::miss`] when `path` keeps `cap` from all of `near`; otherwise `Err` with the
+    /// first track found closer, `hint` looked at first (the track that bound the last
+    /// command tried is the likeliest to bind this one). A command that does not keep the
+    /// separation is only needed whole when no command does, so most of the distances of the
+    /// commands tried are not taken. With `hint` `None`, every distance is taken.
+    #[allow(clippy::too_many_arguments)]
+    pub fn miss_unless_closer(
+        &mut self,
+        k: usize,
+        key: CommandKey,
+        path: &Path,
+        near: &[usize],
+        volume: ProtectedVolume,
+        cap: Real,
+        hint: Option<usize>,
+    ) -> Result<(Real, Option<usize>), usize> {
         let bounds = Bounds::of(path);
         if self.kept + near.len() > MAX_KEPT_MISSES {
             self.misses.clear();
             self.kept = 0;
         }
-        let kept = self.misses.entry(k).or_default().entry(key).or_default();
-        let old = std::mem::take(kept);
+        let old = self
+            .misses
+            .get_mut(&k)
+            .and_then(|m| m.get_mut(&key))
+            .map(std::mem::take)
+            .unwrap_or_default();
+        let kept_distance = |old: &[(u32, u32, Real)], j: usize, gj: u32| {
+            old.binary_search_by_key(&(j as u32), |x| x.0)
+                .ok()
+                .map(|at| old[at])
+                .filter(|x| x.1 == gj)
+                .map(|x| x.2)
+        };
+        let paths = &self.paths;
+        let all_bounds = &self.bounds;
+        let generations = &self.generations;
+        let distance = |j: usize, old: &[(u32, u32, Real)]| {
+            let pj = paths.get(j).and_then(Option::as_ref)?;
+            let gj = generations[j];
+            Some(kept_distance(old, j, gj).unwrap_or_else(|| {
+                protected_distance_below(path, &bounds, pj, &all_bounds[j], volume, cap)
+            }))
+        };
+        let early = hint.filter(|h| near.binary_search(h).is_ok());
+        let first = early.and_then(|h| distance(h, &old).map(|d| (h, d)));
+        let give_back = |s: &mut Self, old: Vec<(u32, u32, Real)>| {
+            if !old.is_empty() {
+                *s.misses.entry(k).or_default().entry(key).or_default() = old;
+            }
+        };
+        if let Some((h, d)) = first
+            && d < cap
+        {
+            give_back(self, old);
+            return Err(h);
+        }
         let mut fresh = Vec::with_capacity(near.len());
         let mut best = (Real::INFINITY, None);
-        let mut at = 0;
         for &j in near {
-            let Some(pj) = self.paths.get(j).and_then(Option::as_ref) else {
+            let d = match first {
+                Some((h, d)) if h == j => Some(d),
+                _ => distance(j, &old),
+            };
+            let Some(d) = d else {
                 continue;
             };
-            let gj = self.generations[j];
-            while at < old.len() && (old[at].0 as usize) < j {
-                at += 1;
+            if hint.is_some() && d < cap {
+                give_back(self, old);
+                return Err(j);
             }
-            let d = match old.get(at) {
-                Some(&(oj, og, d)) if oj as usize == j && og == gj => d,
-                _ => protected_distance_below(path, &bounds, pj, &self.bounds[j], volume, cap),
-            };
             // Track indices of a picture fit in u32 (its arrays are indexed by them).
-            fresh.push((j as u32, gj, d));
+            fresh.push((j as u32, self.generations[j], d));
             if d < best.0 {
                 best = (d, Some(j));
             }
         }
         self.kept = self.kept + fresh.len() - old.len();
-        *kept = fresh;
-        best
+        *self.misses.entry(k).or_default().entry(key).or_default() = fresh;
+        Ok(best)
     }
 
     /// The horizon (steps).
