@@ -350,8 +350,13 @@ const CHUNK: usize = 8;
 /// Time-aligned bounds of a path: for each run of 8 segments, the box of its samples.
 /// Between samples the motion is straight, so the box holds the path over that time; two
 /// paths whose boxes of the same time are apart cannot come closer than the boxes' gap then.
+/// The box of the whole path first: most tracks within reach of a manoeuvre never come near
+/// it, and one test rules each of those out.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Bounds(Vec<(Vec3, Vec3)>);
+pub struct Bounds {
+    whole: Option<(Vec3, Vec3)>,
+    runs: Vec<(Vec3, Vec3)>,
+}
 
 impl Bounds {
     /// The boxes of `path`: box c holds samples c·CHUNK ..= (c+1)·CHUNK.
@@ -360,21 +365,24 @@ impl Bounds {
     /// O(|path|).
     pub fn of(path: &[Vec3]) -> Self {
         if path.is_empty() {
-            return Self(Vec::new());
+            return Self::default();
         }
         let chunks = (path.len() - 1).div_ceil(CHUNK).max(1);
-        Self(
-            (0..chunks)
-                .map(|c| {
-                    let end = ((c + 1) * CHUNK).min(path.len() - 1);
-                    path[c * CHUNK..=end]
-                        .iter()
-                        .fold((path[c * CHUNK], path[c * CHUNK]), |(lo, hi), &x| {
-                            (lo.min(x), hi.max(x))
-                        })
-                })
-                .collect(),
-        )
+        let runs: Vec<(Vec3, Vec3)> = (0..chunks)
+            .map(|c| {
+                let end = ((c + 1) * CHUNK).min(path.len() - 1);
+                path[c * CHUNK..=end]
+                    .iter()
+                    .fold((path[c * CHUNK], path[c * CHUNK]), |(lo, hi), &x| {
+                        (lo.min(x), hi.max(x))
+                    })
+            })
+            .collect();
+        let whole = runs
+            .iter()
+            .copied()
+            .reduce(|(lo, hi), (l, h)| (lo.min(l), hi.max(h)));
+        Self { whole, runs }
     }
 }
 
@@ -404,20 +412,28 @@ pub fn protected_distance_below(
         return Real::INFINITY;
     }
     let reach = cap + BOUND_SLACK_M;
-    let mut best = Real::INFINITY;
-    for (c, (&(alo, ahi), &(blo, bhi))) in ba.0.iter().zip(&bb.0).enumerate() {
-        let start = c * CHUNK;
-        if start >= n {
-            break;
-        }
+    let near = |(alo, ahi): (Vec3, Vec3), (blo, bhi): (Vec3, Vec3)| {
         let gap = (alo - bhi).max(blo - ahi).max(Vec3::ZERO);
-        let near = match volume {
+        match volume {
             ProtectedVolume::Sphere => gap.length_squared() <= reach * reach,
             ProtectedVolume::Cylinder { z_scale } => {
                 gap.x * gap.x + gap.y * gap.y <= reach * reach && z_scale * gap.z <= reach
             }
-        };
-        if !near {
+        }
+    };
+    // The whole paths' boxes hold every run's, so apart they rule out every run.
+    if let (Some(wa), Some(wb)) = (ba.whole, bb.whole)
+        && !near(wa, wb)
+    {
+        return Real::INFINITY;
+    }
+    let mut best = Real::INFINITY;
+    for (c, (&ra, &rb)) in ba.runs.iter().zip(&bb.runs).enumerate() {
+        let start = c * CHUNK;
+        if start >= n {
+            break;
+        }
+        if !near(ra, rb) {
             continue;
         }
         let end = ((c + 1) * CHUNK).min(n - 1);
