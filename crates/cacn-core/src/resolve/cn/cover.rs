@@ -29,8 +29,8 @@ use rand::RngExt;
 use super::maneuver::Surroundings;
 use super::select::{KeyNodeCache, KeyNodeMethod, rank_key_nodes};
 use super::verify::{
-    Bounds, Path, Rollouts, closest_sample, command_key, fly_command, min_distance,
-    protected_distance_below,
+    Bounds, CommandKey, KeptMiss, Path, Rollouts, closest_sample, command_key, fly_command,
+    min_distance, protected_distance_below,
 };
 use super::{CnResolver, SenseChoice};
 use crate::detect::AlertThresholds;
@@ -126,13 +126,22 @@ pub fn best_manoeuvre(
     only: Option<Sense>,
     sp: Real,
 ) -> Verified {
+    let near = fly_near(ctx, rollouts, k, sp);
+    let (v, kept) = weigh(ctx, rollouts, k, &near, only, sp);
+    for (key, fresh) in kept {
+        rollouts.keep_miss(k, key, fresh);
+    }
+    v
+}
+
+/// The tracks that can come within `sp` of track `k` within the horizon, in index order, their
+/// paths flown ([`best_manoeuvre`]'s first half).
+fn fly_near(ctx: &Decide<'_>, rollouts: &mut Rollouts, k: usize, sp: Real) -> Vec<usize> {
     let params = ctx.params;
     let steps = rollouts.steps();
-    let uav = ctx.flights[k];
-    // Distances in the protected volume's metric; level changes in m·S.
-    let zs = params.protected_volume();
-    let sv = params.margin * params.separation_m;
-    let speed_k = horizontal(ctx.traffic.vel[k]).length().max(uav.speed);
+    let speed_k = horizontal(ctx.traffic.vel[k])
+        .length()
+        .max(ctx.flights[k].speed);
     let mut near = Vec::new();
     ctx.network.for_each_candidate(
         ctx.traffic,
@@ -146,13 +155,43 @@ pub fn best_manoeuvre(
     for &j in &near {
         rollouts.path(j, ctx.flights, ctx.traffic, ctx.is_cooperative(j), params);
     }
+    near
+}
+
+/// [`best_manoeuvre`]'s second half, over the paths of `near` already flown: it only reads,
+/// so the candidates of a pass are weighed side by side, and hands back the misses it took
+/// whole for the caller to keep ([`Rollouts::keep_miss`]).
+fn weigh(
+    ctx: &Decide<'_>,
+    rollouts: &Rollouts,
+    k: usize,
+    near: &[usize],
+    only: Option<Sense>,
+    sp: Real,
+) -> (Verified, Vec<(CommandKey, KeptMiss)>) {
+    let params = ctx.params;
+    let steps = rollouts.steps();
+    let uav = ctx.flights[k];
+    // Distances in the protected volume's metric; level changes in m·S.
+    let zs = params.protected_volume();
+    let sv = params.margin * params.separation_m;
+    let kept = std::cell::RefCell::new(Vec::new());
     // The miss of a candidate path: the least distance to any neighbour's (kept per pair
-    // while neither path changes, Rollouts::miss).
-    let miss = |rollouts: &mut Rollouts, cmds: &[Command], path: &Path| {
-        rollouts.miss(k, command_key(cmds), path, &near, zs, sp)
+    // while neither path changes, Rollouts::miss_kept), stopped at the first track closer
+    // than `sp` when there is a hint.
+    let miss_unless = |cmds: &[Command], path: &Path, hint: Option<usize>| {
+        let key = command_key(cmds);
+        let (miss, fresh) = rollouts.miss_kept(k, key, path, near, zs, sp, hint);
+        if let Some(fresh) = fresh {
+            kept.borrow_mut().push((key, fresh));
+        }
+        miss
+    };
+    let miss = |cmds: &[Command], path: &Path| {
+        miss_unless(cmds, path, None).expect("without a hint every distance is taken")
     };
     // The 3-D miss, where the volume is a cylinder (for the sphere it is the miss itself).
-    let miss_3d = |rollouts: &Rollouts, path: &Path, miss: Real| match zs {
+    let miss_3d = |path: &Path, miss: Real| match zs {
         ProtectedVolume::Sphere => miss,
         ProtectedVolume::Cylinder { .. } => near
             .iter()
@@ -253,9 +292,9 @@ pub fn best_manoeuvre(
         let path = fly_command(&uav, &cmds, params, steps);
         // Any hint makes the search stop at the first track closer than `sp`.
         let hint = binding.or(near.first().copied());
-        match rollouts.miss_unless_closer(k, command_key(&cmds), &path, &near, zs, sp, hint) {
+        match miss_unless(&cmds, &path, hint) {
             Ok((min_distance_m, closest)) => {
-                let d3 = miss_3d(rollouts, &path, min_distance_m);
+                let d3 = miss_3d(&path, min_distance_m);
                 best = Some(Verified {
                     vertical: c,
                     track_rad: None,
@@ -280,12 +319,12 @@ pub fn best_manoeuvre(
             };
             let c = options[i];
             let cmds = [Command::Vertical(c)];
-            let (min_distance_m, closest) = miss(rollouts, &cmds, &path);
+            let (min_distance_m, closest) = miss(&cmds, &path);
             let v = Verified {
                 vertical: c,
                 track_rad: None,
                 min_distance_m,
-                min_distance_3d_m: miss_3d(rollouts, &path, min_distance_m),
+                min_distance_3d_m: miss_3d(&path, min_distance_m),
                 closest,
                 cost: cost(&c, 0.0),
                 path,
@@ -304,12 +343,12 @@ pub fn best_manoeuvre(
                 Command::Vertical(vertical),
             ];
             let path = fly_command(&uav, &cmds, params, steps);
-            let (min_distance_m, closest) = miss(rollouts, &cmds, &path);
+            let (min_distance_m, closest) = miss(&cmds, &path);
             let v = Verified {
                 vertical,
                 track_rad: Some(track),
                 min_distance_m,
-                min_distance_3d_m: miss_3d(rollouts, &path, min_distance_m),
+                min_distance_3d_m: miss_3d(&path, min_distance_m),
                 closest,
                 cost: cost(&vertical, turn),
                 path,
@@ -318,7 +357,7 @@ pub fn best_manoeuvre(
         }
         best = slot.expect("kept");
     }
-    best
+    (best, kept.into_inner())
 }
 
 /// Whether the alert (a, b) is open: the two tracks, each flying its intent, pass closer than
@@ -649,8 +688,25 @@ impl CnResolver {
     ) -> (usize, Verified) {
         let zs = ctx.params.protected_volume();
         let mut best: Option<(usize, Verified, usize, Real)> = None;
-        for &k in ranked {
-            let v = best_manoeuvre(ctx, rollouts, k, coin, sp);
+        // The candidates' manoeuvres, weighed side by side on the pool where there is one
+        // (weighing only reads; what it found is kept after, in the candidates' order).
+        let nears: Vec<Vec<usize>> = ranked
+            .iter()
+            .map(|&k| fly_near(ctx, rollouts, k, sp))
+            .collect();
+        let weighed = {
+            let flown: &Rollouts = rollouts;
+            let one = |i: usize| weigh(ctx, flown, ranked[i], &nears[i], coin, sp);
+            if crate::par::on_pool(ranked.len(), 2) {
+                crate::par::map(ranked.len(), one)
+            } else {
+                (0..ranked.len()).map(one).collect::<Vec<_>>()
+            }
+        };
+        for (&k, (v, kept)) in ranked.iter().zip(weighed) {
+            for (key, fresh) in kept {
+                rollouts.keep_miss(k, key, fresh);
+            }
             let bounds = Bounds::of(&v.path);
             let cleared = open
                 .partners(k)

@@ -545,7 +545,15 @@ impl std::fmt::Debug for SharedPaths {
 
 /// The distances of one track's candidate commands: per command, (track, its generation, the
 /// distance to its path) in ascending track order.
-type Misses = rustc_hash::FxHashMap<CommandKey, Vec<(u32, u32, Real)>>;
+type Misses = rustc_hash::FxHashMap<CommandKey, KeptMiss>;
+
+/// The distances of one command of one track to its neighbours: (neighbour, the generation of
+/// its path, the distance), in neighbour order ([`Rollouts::miss_kept`]).
+pub type KeptMiss = Vec<(u32, u32, Real)>;
+
+/// The miss of a command and the track at it, or a track found closer than the cap
+/// ([`Rollouts::miss_unless_closer`]).
+pub type MissOrCloser = Result<(Real, Option<usize>), usize>;
 
 /// The most distances [`Rollouts`] keeps (16 bytes each: 64 MiB); past it the kept ones are
 /// dropped and flown again when asked. A percolated layer of 10,000 UAVs asks for about 60
@@ -657,61 +665,67 @@ impl Rollouts {
         volume: ProtectedVolume,
         cap: Real,
         hint: Option<usize>,
-    ) -> Result<(Real, Option<usize>), usize> {
-        let bounds = Bounds::of(path);
-        if self.kept + near.len() > MAX_KEPT_MISSES {
-            self.misses.clear();
-            self.kept = 0;
+    ) -> MissOrCloser {
+        let (miss, fresh) = self.miss_kept(k, key, path, near, volume, cap, hint);
+        if let Some(fresh) = fresh {
+            self.keep_miss(k, key, fresh);
         }
-        let old = self
+        miss
+    }
+
+    /// [`Rollouts::miss_unless_closer`] without keeping anything: the distances taken whole,
+    /// to be kept by [`Rollouts::keep_miss`], are handed back instead. Reads only, so the
+    /// candidates of a pass can be weighed side by side.
+    #[allow(clippy::too_many_arguments)]
+    pub fn miss_kept(
+        &self,
+        k: usize,
+        key: CommandKey,
+        path: &Path,
+        near: &[usize],
+        volume: ProtectedVolume,
+        cap: Real,
+        hint: Option<usize>,
+    ) -> (MissOrCloser, Option<KeptMiss>) {
+        let bounds = Bounds::of(path);
+        let old: &[(u32, u32, Real)] = self
             .misses
-            .get_mut(&k)
-            .and_then(|m| m.get_mut(&key))
-            .map(std::mem::take)
-            .unwrap_or_default();
-        let kept_distance = |old: &[(u32, u32, Real)], j: usize, gj: u32| {
+            .get(&k)
+            .and_then(|m| m.get(&key))
+            .map_or(&[], Vec::as_slice);
+        let kept_distance = |j: usize, gj: u32| {
             old.binary_search_by_key(&(j as u32), |x| x.0)
                 .ok()
                 .map(|at| old[at])
                 .filter(|x| x.1 == gj)
                 .map(|x| x.2)
         };
-        let paths = &self.paths;
-        let all_bounds = &self.bounds;
-        let generations = &self.generations;
-        let distance = |j: usize, old: &[(u32, u32, Real)]| {
-            let pj = paths.get(j).and_then(Option::as_ref)?;
-            let gj = generations[j];
-            Some(kept_distance(old, j, gj).unwrap_or_else(|| {
-                protected_distance_below(path, &bounds, pj, &all_bounds[j], volume, cap)
+        let distance = |j: usize| {
+            let pj = self.paths.get(j).and_then(Option::as_ref)?;
+            let gj = self.generations[j];
+            Some(kept_distance(j, gj).unwrap_or_else(|| {
+                protected_distance_below(path, &bounds, pj, &self.bounds[j], volume, cap)
             }))
         };
         let early = hint.filter(|h| near.binary_search(h).is_ok());
-        let first = early.and_then(|h| distance(h, &old).map(|d| (h, d)));
-        let give_back = |s: &mut Self, old: Vec<(u32, u32, Real)>| {
-            if !old.is_empty() {
-                *s.misses.entry(k).or_default().entry(key).or_default() = old;
-            }
-        };
+        let first = early.and_then(|h| distance(h).map(|d| (h, d)));
         if let Some((h, d)) = first
             && d < cap
         {
-            give_back(self, old);
-            return Err(h);
+            return (Err(h), None);
         }
         let mut fresh = Vec::with_capacity(near.len());
         let mut best = (Real::INFINITY, None);
         for &j in near {
             let d = match first {
                 Some((h, d)) if h == j => Some(d),
-                _ => distance(j, &old),
+                _ => distance(j),
             };
             let Some(d) = d else {
                 continue;
             };
             if hint.is_some() && d < cap {
-                give_back(self, old);
-                return Err(j);
+                return (Err(j), None);
             }
             // Track indices of a picture fit in u32 (its arrays are indexed by them).
             fresh.push((j as u32, self.generations[j], d));
@@ -719,9 +733,19 @@ impl Rollouts {
                 best = (d, Some(j));
             }
         }
-        self.kept = self.kept + fresh.len() - old.len();
-        *self.misses.entry(k).or_default().entry(key).or_default() = fresh;
-        Ok(best)
+        (Ok(best), Some(fresh))
+    }
+
+    /// Keeps the distances of track `k` flying the commands of `key` taken by
+    /// [`Rollouts::miss_kept`], for the next time they are asked for.
+    pub fn keep_miss(&mut self, k: usize, key: CommandKey, fresh: KeptMiss) {
+        if self.kept + fresh.len() > MAX_KEPT_MISSES {
+            self.misses.clear();
+            self.kept = 0;
+        }
+        let slot = self.misses.entry(k).or_default().entry(key).or_default();
+        self.kept = self.kept + fresh.len() - slot.len();
+        *slot = fresh;
     }
 
     /// The horizon (steps).
