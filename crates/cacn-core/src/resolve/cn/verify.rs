@@ -150,6 +150,9 @@ struct Kept {
     ended: bool,
     /// The path (empty while lent to a [`Rollouts`]).
     path: Path,
+    /// Its boxes, lent with it: refilled in place when the path is resumed, so a step of a
+    /// million tracks does not allocate (and fault in) a fresh list for each.
+    bounds: Bounds,
 }
 
 /// The paths of cooperative tracks flown at one decision, kept for the next by track index.
@@ -185,16 +188,17 @@ impl PathMemory {
     /// [`fly_ahead`] of `flight`, track `k`, at time `t`, for the prepared horizon: resumed
     /// from the path kept for it where its state is the one that path foresaw, and lent out
     /// (handed back by [`PathMemory::restore`]).
-    fn fly(&mut self, k: usize, flight: &Flight, t: Real, params: &Params) -> Path {
-        let (path, resumed) = fly_slot(&mut self.kept[k], flight, t, params, self.steps);
+    fn fly(&mut self, k: usize, flight: &Flight, t: Real, params: &Params) -> (Path, Bounds) {
+        let (path, bounds, resumed) = fly_slot(&mut self.kept[k], flight, t, params, self.steps);
         self.resumed += usize::from(resumed);
-        path
+        (path, bounds)
     }
 
-    /// Takes back the path of track `k` lent by [`PathMemory::fly`].
-    fn restore(&mut self, k: usize, path: Path) {
+    /// Takes back the path of track `k` and its boxes lent by [`PathMemory::fly`].
+    fn restore(&mut self, k: usize, path: Path, bounds: Bounds) {
         if let Some(kept) = self.kept.get_mut(k).and_then(Option::as_mut) {
             kept.path = path;
+            kept.bounds = bounds;
         }
     }
 
@@ -206,22 +210,29 @@ impl PathMemory {
     }
 }
 
-/// [`PathMemory::fly`] on one slot of the memory: the path, and whether it was resumed.
+/// [`PathMemory::fly`] on one slot of the memory: the path, its boxes, and whether it was
+/// resumed.
 fn fly_slot(
     slot: &mut Option<Kept>,
     flight: &Flight,
     t: Real,
     params: &Params,
     steps: usize,
-) -> (Path, bool) {
+) -> (Path, Bounds, bool) {
     if flight.mode == Mode::Arrived {
         *slot = None;
-        return (vec![flight.pos], false);
+        let path = vec![flight.pos];
+        let bounds = Bounds::of(&path);
+        return (path, bounds, false);
     }
     let bits = flight_bits(flight);
     if let Some(kept) = slot.as_mut().filter(|x| !x.path.is_empty()) {
         if flight_bits(&kept.at) == bits {
-            return (std::mem::take(&mut kept.path), false);
+            return (
+                std::mem::take(&mut kept.path),
+                std::mem::take(&mut kept.bounds),
+                false,
+            );
         }
         let m = ((t - kept.t) / params.step_s).round();
         if m >= 1.0 && m < kept.path.len() as Real {
@@ -235,7 +246,12 @@ fn fly_slot(
                 }
                 kept.at = *flight;
                 kept.t = t;
-                return (std::mem::take(&mut kept.path), true);
+                kept.bounds.refill(&kept.path);
+                return (
+                    std::mem::take(&mut kept.path),
+                    std::mem::take(&mut kept.bounds),
+                    true,
+                );
             }
         }
     }
@@ -243,14 +259,18 @@ fn fly_slot(
     let mut path = Vec::with_capacity(steps + 1);
     path.push(f.pos);
     let ended = fly_on(&mut f, &mut path, steps, params);
+    // The boxes' list of the path this one replaces, if it was given back.
+    let mut bounds = slot.take().map(|k| k.bounds).unwrap_or_default();
+    bounds.refill(&path);
     *slot = Some(Kept {
         at: *flight,
         t,
         end: f,
         ended,
         path: Vec::new(),
+        bounds: Bounds::default(),
     });
-    (path, false)
+    (path, bounds, false)
 }
 
 /// A track known only by its position and velocity (non-cooperative traffic: no intent to
@@ -351,12 +371,11 @@ const CHUNK: usize = 8;
 /// Between samples the motion is straight, so the box holds the path over that time; two
 /// paths whose boxes of the same time are apart cannot come closer than the boxes' gap then.
 /// The box of the whole path first: most tracks within reach of a manoeuvre never come near
-/// it, and one test rules each of those out.
+/// it, and one test rules each of those out. Stored as one list, the whole path's box before
+/// the runs' (a track's bounds are one pointer and two lengths: a million tracks' empty bounds
+/// are 24 MB, allocated at every decision).
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Bounds {
-    whole: Option<(Vec3, Vec3)>,
-    runs: Vec<(Vec3, Vec3)>,
-}
+pub struct Bounds(Vec<(Vec3, Vec3)>);
 
 impl Bounds {
     /// The boxes of `path`: box c holds samples c·CHUNK ..= (c+1)·CHUNK.
@@ -364,25 +383,41 @@ impl Bounds {
     /// # Complexity
     /// O(|path|).
     pub fn of(path: &[Vec3]) -> Self {
+        let mut bounds = Self::default();
+        bounds.refill(path);
+        bounds
+    }
+
+    /// [`Bounds::of`] `path`, in this list's place.
+    pub fn refill(&mut self, path: &[Vec3]) {
+        let boxes = &mut self.0;
+        boxes.clear();
         if path.is_empty() {
-            return Self::default();
+            return;
         }
         let chunks = (path.len() - 1).div_ceil(CHUNK).max(1);
-        let runs: Vec<(Vec3, Vec3)> = (0..chunks)
-            .map(|c| {
-                let end = ((c + 1) * CHUNK).min(path.len() - 1);
-                path[c * CHUNK..=end]
-                    .iter()
-                    .fold((path[c * CHUNK], path[c * CHUNK]), |(lo, hi), &x| {
-                        (lo.min(x), hi.max(x))
-                    })
-            })
-            .collect();
-        let whole = runs
-            .iter()
-            .copied()
-            .reduce(|(lo, hi), (l, h)| (lo.min(l), hi.max(h)));
-        Self { whole, runs }
+        boxes.reserve(chunks + 1);
+        boxes.push((path[0], path[0]));
+        for c in 0..chunks {
+            let end = ((c + 1) * CHUNK).min(path.len() - 1);
+            let run = path[c * CHUNK..=end]
+                .iter()
+                .fold((path[c * CHUNK], path[c * CHUNK]), |(lo, hi), &x| {
+                    (lo.min(x), hi.max(x))
+                });
+            boxes[0] = (boxes[0].0.min(run.0), boxes[0].1.max(run.1));
+            boxes.push(run);
+        }
+    }
+
+    /// The box of the whole path, if it has a sample.
+    fn whole(&self) -> Option<(Vec3, Vec3)> {
+        self.0.first().copied()
+    }
+
+    /// The boxes of its runs of segments, in time order.
+    fn runs(&self) -> &[(Vec3, Vec3)] {
+        self.0.get(1..).unwrap_or(&[])
     }
 }
 
@@ -422,13 +457,13 @@ pub fn protected_distance_below(
         }
     };
     // The whole paths' boxes hold every run's, so apart they rule out every run.
-    if let (Some(wa), Some(wb)) = (ba.whole, bb.whole)
+    if let (Some(wa), Some(wb)) = (ba.whole(), bb.whole())
         && !near(wa, wb)
     {
         return Real::INFINITY;
     }
     let mut best = Real::INFINITY;
-    for (c, (&ra, &rb)) in ba.runs.iter().zip(&bb.runs).enumerate() {
+    for (c, (&ra, &rb)) in ba.runs().iter().zip(bb.runs()).enumerate() {
         let start = c * CHUNK;
         if start >= n {
             break;
@@ -618,7 +653,8 @@ impl Rollouts {
     pub fn into_memory(mut self) -> PathMemory {
         for (k, p) in self.paths.iter_mut().enumerate() {
             if let Some(p) = p.take() {
-                self.memory.restore(k, p);
+                self.memory
+                    .restore(k, p, std::mem::take(&mut self.bounds[k]));
             }
         }
         self.memory
@@ -764,12 +800,14 @@ impl Rollouts {
     ) -> &Path {
         let steps = self.steps;
         if self.paths[k].is_none() {
-            let p = if self.remembered(k, traffic, cooperative) {
+            let (p, b) = if self.remembered(k, traffic, cooperative) {
                 self.memory.fly(k, &flights[k], self.t, params)
             } else {
-                path_of(k, flights, traffic, cooperative, params, steps)
+                let p = path_of(k, flights, traffic, cooperative, params, steps);
+                let b = Bounds::of(&p);
+                (p, b)
             };
-            self.bounds[k] = Bounds::of(&p);
+            self.bounds[k] = b;
             self.paths[k] = Some(p);
         }
         self.paths[k].as_ref().expect("flown above")
@@ -808,9 +846,7 @@ impl Rollouts {
                 let mut slot = slots[i]
                     .lock()
                     .unwrap_or_else(std::sync::PoisonError::into_inner);
-                let (path, resumed) = fly_slot(&mut slot, &flights[pooled[i]], t, params, steps);
-                let bounds = Bounds::of(&path);
-                (path, bounds, resumed)
+                fly_slot(&mut slot, &flights[pooled[i]], t, params, steps)
             });
             for ((&k, slot), (path, bounds, resumed)) in pooled.iter().zip(slots).zip(flown) {
                 self.memory.kept[k] = slot
@@ -1018,13 +1054,16 @@ mod tests {
             // the decisions for a while and comes back).
             if t < 40 || t % 3 == 0 {
                 let whole = fly_ahead(&f, &p, steps);
-                let kept = memory.fly(0, &f, t as Real, &p);
+                let (kept, boxes) = memory.fly(0, &f, t as Real, &p);
                 assert_eq!(bits(&kept), bits(&whole), "step {t}");
-                // Asked twice in one decision: the same path.
-                memory.restore(0, kept);
-                let again = memory.fly(0, &f, t as Real, &p);
+                // The boxes lent with it are the resumed path's, refilled in place.
+                assert_eq!(boxes, Bounds::of(&whole), "step {t}");
+                // Asked twice in one decision: the same path and boxes.
+                memory.restore(0, kept, boxes);
+                let (again, boxes) = memory.fly(0, &f, t as Real, &p);
                 assert_eq!(bits(&again), bits(&whole), "step {t}");
-                memory.restore(0, again);
+                assert_eq!(boxes, Bounds::of(&whole), "step {t}");
+                memory.restore(0, again, boxes);
             }
             if f.mode == Mode::Arrived {
                 break;
