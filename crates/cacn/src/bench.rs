@@ -81,8 +81,8 @@ pub fn airspace(o: &BenchOptions) -> Scenario {
     s
 }
 
-/// Wall time of each phase of one step (s): the phases of [`Simulation`], and the collision
-/// spaces between detection and resolution.
+/// Wall time of each phase of one step (s): the phases of [`Simulation`], and apart from them
+/// the bench's own count of the collision spaces between detection and resolution.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepTimes {
     /// Guidance: every UAV plans its step ([`Simulation::plan`]).
@@ -90,7 +90,10 @@ pub struct StepTimes {
     /// Detection: the threat network and its alerts, found by the broad phase (or all pairs)
     /// and classified pair by pair in one pass ([`Simulation::detect`]).
     pub detect: Real,
-    /// The collision spaces: components of the network that hold an alert.
+    /// The bench's count of the collision spaces (the components of the network that hold an
+    /// alert, [`StepLoad::largest_component`]), timed apart: no host's step computes them (the
+    /// resolver forms each alert's own space), so they are not in `total`. At a million UAVs
+    /// the walk over their components took a tenth of a second of the step.
     pub network: Real,
     /// Selection and commands: holds of returning UAVs in alert, then the resolver (key nodes,
     /// senses, manoeuvres, re-prediction) ([`Simulation::resolve`]).
@@ -100,18 +103,17 @@ pub struct StepTimes {
     pub returns: Real,
     /// Motion and the separation monitor ([`Simulation::advance`]).
     pub advance: Real,
-    /// The whole step.
+    /// The whole step: the simulation's phases, without the bench's count of the spaces.
     pub total: Real,
 }
 
 impl StepTimes {
-    /// The phases of the step by name, in the order they run: plan, detect, network,
-    /// resolve, returns, advance (their sum is the step, up to the observer's own time).
-    pub fn phases(&self) -> [(&'static str, Real); 6] {
+    /// The phases of the step by name, in the order they run: plan, detect, resolve,
+    /// returns, advance (their sum is the step, up to the observer's own time).
+    pub fn phases(&self) -> [(&'static str, Real); 5] {
         [
             ("plan", self.plan),
             ("detect", self.detect),
-            ("network", self.network),
             ("resolve", self.resolve),
             ("returns", self.returns),
             ("advance", self.advance),
@@ -365,7 +367,9 @@ impl Observer for PhaseTimer {
             }
             Phase::Advance => {
                 (st.advance, c.advance) = (wall, cpu);
-                (st.total, c.total) = self.whole.as_mut().map_or((0.0, 0.0), Clock::lap);
+                let (wall, cpu) = self.whole.as_mut().map_or((0.0, 0.0), Clock::lap);
+                // The bench's own count of the spaces is not the step's.
+                (st.total, c.total) = (wall - st.network, cpu - c.network);
                 if let Some(step) = view.step {
                     let d = &step.decision;
                     (self.step, d.events.len(), &d.key_nodes, &d.returned).hash(&mut self.events);

@@ -320,6 +320,8 @@ fn report_table(args: &Args, grid: &BenchRun, reference: Option<&BenchRun>) -> S
     }
     s += "\n";
     for (name, f) in PHASES {
+        // The bench's own count of the collision spaces is timed apart from the step.
+        let name = if name == "network" { "(spaces)" } else { name };
         let (m, p) = grid.ms(f);
         let c = grid
             .cpu_ms(f)
