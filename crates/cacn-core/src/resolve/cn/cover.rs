@@ -110,6 +110,10 @@ const DISTANCE_TIE_M: Real = 0.5;
 /// Tolerance of the threat comparison (1/s).
 const THREAT_TIE: Real = 1e-6;
 
+/// Neighbours' paths to fly from which a pass flies them on the pool: one path is some fifty
+/// steps of guidance, a few microseconds, so a handful does not pay for waking a thread.
+const NEAR_ON_POOL: usize = 24;
+
 /// The best manoeuvre of track `k` now (step 3 of the module doc): among the candidate
 /// commands (hold, the plans in time of both senses, a ladder of levels and rates, and the
 /// command in force), the cheapest that keeps `sp` (m·S, or m times the protected volume's
@@ -137,8 +141,23 @@ pub fn best_manoeuvre(
 /// The tracks that can come within `sp` of track `k` within the horizon, in index order, their
 /// paths flown ([`best_manoeuvre`]'s first half).
 fn fly_near(ctx: &Decide<'_>, rollouts: &mut Rollouts, k: usize, sp: Real) -> Vec<usize> {
+    let near = near_of(ctx, rollouts.steps(), k, sp);
+    for &j in &near {
+        rollouts.path(
+            j,
+            ctx.flights,
+            ctx.traffic,
+            ctx.is_cooperative(j),
+            ctx.params,
+        );
+    }
+    near
+}
+
+/// The tracks that can come within `sp` of track `k` within a horizon of `steps`, in index
+/// order ([`fly_near`] without flying them).
+fn near_of(ctx: &Decide<'_>, steps: usize, k: usize, sp: Real) -> Vec<usize> {
     let params = ctx.params;
-    let steps = rollouts.steps();
     let speed_k = horizontal(ctx.traffic.vel[k])
         .length()
         .max(ctx.flights[k].speed);
@@ -152,9 +171,6 @@ fn fly_near(ctx: &Decide<'_>, rollouts: &mut Rollouts, k: usize, sp: Real) -> Ve
         |j| near.push(j),
     );
     near.sort_unstable();
-    for &j in &near {
-        rollouts.path(j, ctx.flights, ctx.traffic, ctx.is_cooperative(j), params);
-    }
     near
 }
 
@@ -692,8 +708,20 @@ impl CnResolver {
         // (weighing only reads; what it found is kept after, in the candidates' order).
         let nears: Vec<Vec<usize>> = ranked
             .iter()
-            .map(|&k| fly_near(ctx, rollouts, k, sp))
+            .map(|&k| near_of(ctx, rollouts.steps(), k, sp))
             .collect();
+        // Their neighbours' paths, flown on the pool when there are enough to share.
+        let mut all: Vec<usize> = nears.concat();
+        all.sort_unstable();
+        all.dedup();
+        rollouts.prefetch_from(
+            &all,
+            ctx.flights,
+            ctx.traffic,
+            |u| ctx.is_cooperative(u),
+            ctx.params,
+            NEAR_ON_POOL,
+        );
         let weighed = {
             let flown: &Rollouts = rollouts;
             let one = |i: usize| weigh(ctx, flown, ranked[i], &nears[i], coin, sp);

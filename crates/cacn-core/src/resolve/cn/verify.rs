@@ -830,13 +830,27 @@ impl Rollouts {
         cooperative: impl Fn(usize) -> bool + Sync,
         params: &Params,
     ) {
+        self.prefetch_from(ks, flights, traffic, cooperative, params, 2048);
+    }
+
+    /// [`Rollouts::prefetch`], on the pool from `min` paths to fly (a pass's neighbourhood is
+    /// a few dozen; the first look at a step's alerts, thousands).
+    pub fn prefetch_from(
+        &mut self,
+        ks: &[usize],
+        flights: &[Flight],
+        traffic: &Traffic,
+        cooperative: impl Fn(usize) -> bool + Sync,
+        params: &Params,
+        min: usize,
+    ) {
         let steps = self.steps;
         let pooled: Vec<usize> = ks
             .iter()
             .copied()
             .filter(|&k| self.paths[k].is_none() && self.remembered(k, traffic, cooperative(k)))
             .collect();
-        if crate::par::on_pool(pooled.len(), 2048) {
+        if crate::par::on_pool(pooled.len(), min) {
             let slots: Vec<std::sync::Mutex<Option<Kept>>> = pooled
                 .iter()
                 .map(|&k| std::sync::Mutex::new(self.memory.kept[k].take()))
