@@ -878,6 +878,46 @@ mod tests {
         );
     }
 
+    /// The search's bound cuts a profile off only when it is deeper than the bound, and then
+    /// it could not have been chosen; below the bound the cut is the one scored without it.
+    #[test]
+    fn a_profile_is_cut_off_only_when_deeper_than_the_best_so_far() {
+        let (flights, traffic, network, p) = beside_and_head_on(true);
+        let around = Surroundings::of(&traffic, &network, &flights, 0, &p);
+        let uav = &flights[0];
+        let gap = p.margin * p.separation_m;
+        let level = around.windows(uav, uav.speed, &p);
+        let mut cut_off = 0;
+        for target in [540.0, 570.0, 600.0, 615.0, 635.0, 660.0, 690.0] {
+            for rate in [0.5, 1.5, 3.0] {
+                for delay in [0.0, 2.0, 5.0] {
+                    let profile = Profile {
+                        z0: 600.0,
+                        target,
+                        rate,
+                        delay,
+                    };
+                    let vh = (uav.speed * uav.speed - rate * rate).max(0.0).sqrt();
+                    let during = around.windows(uav, vh, &p);
+                    let during = ((target - 600.0_f64).abs() > LEVEL_TIE_M).then_some(&during[..]);
+                    let whole = around
+                        .profile_cut_in(&profile, gap, &level, during, None)
+                        .expect("no bound");
+                    for bound in [0.0, whole.depth - 1.0, whole.depth, whole.depth + 1.0] {
+                        match around.profile_cut_in(&profile, gap, &level, during, Some(bound)) {
+                            None => {
+                                assert!(whole.depth > bound, "{profile:?} {bound}");
+                                cut_off += 1;
+                            }
+                            Some(cut) => assert_eq!(cut, whole, "{profile:?} {bound}"),
+                        }
+                    }
+                }
+            }
+        }
+        assert!(cut_off > 0, "some profiles cut deeper than a bound");
+    }
+
     /// The time inside ±gap of a linear vertical distance: all of it, none, and the part
     /// between the crossings of the band's edges.
     #[test]

@@ -1251,6 +1251,60 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        /// With a hint, the miss stops at a track found closer than the cap, and only then:
+        /// that track's distance is below the cap (so the whole miss is), and a miss taken
+        /// whole is the one taken without a hint, bit for bit, both before and after a stop
+        /// (a stop keeps nothing it did not measure whole).
+        #[test]
+        fn a_miss_stops_only_at_a_track_closer_than_the_cap(
+            starts in proptest::collection::vec(proptest::array::uniform3(-400.0..400.0f64), 1..8),
+            vels in proptest::collection::vec(proptest::array::uniform3(-15.0..15.0f64), 8),
+            lens in proptest::collection::vec(2usize..40, 8),
+            hint in 0usize..10,
+            cap in 5.0..150.0f64,
+            cylinder in proptest::bool::ANY,
+        ) {
+            let n = starts.len() + 1;
+            let mut r = Rollouts::new(n + 2, 40);
+            let near: Vec<usize> = (1..n).collect();
+            for (i, p0) in starts.iter().enumerate() {
+                let p = line(Vec3::from_array(*p0), Vec3::from_array(vels[i]));
+                set(&mut r, i + 1, p[..lens[i].min(p.len())].to_vec());
+            }
+            let volume = if cylinder {
+                ProtectedVolume::Cylinder { z_scale: 2.5 }
+            } else {
+                ProtectedVolume::Sphere
+            };
+            let path = line(Vec3::new(0.0, 0.0, 0.0), Vec3::new(12.0, 3.0, 1.0));
+            let key = [7; 6];
+            let mut fresh = Rollouts::new(n + 2, 40);
+            for &j in &near {
+                set(&mut fresh, j, r.get(j).expect("set").clone());
+            }
+            let whole = fresh.miss(0, key, &path, &near, volume, cap);
+            for _ in 0..2 {
+                match r.miss_unless_closer(0, key, &path, &near, volume, cap, Some(hint)) {
+                    Err(j) => {
+                        proptest::prop_assert!(near.contains(&j));
+                        let d = protected_distance(&path, r.get(j).expect("flown"), volume);
+                        proptest::prop_assert!(d < cap, "{} {}", d, cap);
+                        proptest::prop_assert!(whole.0 < cap);
+                    }
+                    Ok(miss) => {
+                        proptest::prop_assert_eq!(miss.0.to_bits(), whole.0.to_bits());
+                        proptest::prop_assert_eq!(miss.1, whole.1);
+                        proptest::prop_assert!(miss.0 >= cap);
+                    }
+                }
+                let again = r.miss(0, key, &path, &near, volume, cap);
+                proptest::prop_assert_eq!(again.0.to_bits(), whole.0.to_bits());
+                proptest::prop_assert_eq!(again.1, whole.1);
+            }
+        }
+    }
+
     #[test]
     fn min_distance_is_exact_between_samples() {
         let a = vec![Vec3::new(0.0, 0.0, 0.0), Vec3::new(10.0, 0.0, 0.0)];
