@@ -142,20 +142,25 @@ pub fn best_manoeuvre(
 /// paths flown ([`best_manoeuvre`]'s first half).
 fn fly_near(ctx: &Decide<'_>, rollouts: &mut Rollouts, k: usize, sp: Real) -> Vec<usize> {
     let near = near_of(ctx, rollouts.steps(), k, sp);
-    for &j in &near {
-        rollouts.path(
-            j,
-            ctx.flights,
-            ctx.traffic,
-            ctx.is_cooperative(j),
-            ctx.params,
-        );
-    }
+    fly_paths(ctx, rollouts, &near);
     near
 }
 
+/// The paths of `tracks` (ascending, no repeats), flown on the pool when there are enough to
+/// share ([`Rollouts::prefetch_from`]).
+fn fly_paths(ctx: &Decide<'_>, rollouts: &mut Rollouts, tracks: &[usize]) {
+    rollouts.prefetch_from(
+        tracks,
+        ctx.flights,
+        ctx.traffic,
+        |u| ctx.is_cooperative(u),
+        ctx.params,
+        NEAR_ON_POOL,
+    );
+}
+
 /// The tracks that can come within `sp` of track `k` within a horizon of `steps`, in index
-/// order ([`fly_near`] without flying them).
+/// order, each once ([`fly_near`] without flying them).
 fn near_of(ctx: &Decide<'_>, steps: usize, k: usize, sp: Real) -> Vec<usize> {
     let params = ctx.params;
     let speed_k = horizontal(ctx.traffic.vel[k])
@@ -171,6 +176,7 @@ fn near_of(ctx: &Decide<'_>, steps: usize, k: usize, sp: Real) -> Vec<usize> {
         |j| near.push(j),
     );
     near.sort_unstable();
+    near.dedup();
     near
 }
 
@@ -662,7 +668,8 @@ impl CnResolver {
             // command re-predicts the network (or after it, below).
             let other = plan.closest.unwrap_or(if k == a { b } else { a });
             let other_in_alert = !plan.clears(sp) && ctx.network.in_alert(other);
-            self.send(ctx, &mut rollouts, k, &plan, &space);
+            let in_alert = ctx.network.in_alert(k);
+            self.send(ctx, &mut rollouts, k, &plan, &space, in_alert);
             open.moved(ctx, &mut rollouts, &given_up, k, sp, &th);
             // Coordination: when the key node alone cannot keep the separation, the track that
             // binds its manoeuvre (the alert's other member, or whoever passes closest) moves
@@ -682,7 +689,7 @@ impl CnResolver {
                     });
                 let second = best_manoeuvre(ctx, &mut rollouts, other, Some(sense), sp);
                 let in_alert = other_in_alert || ctx.network.in_alert(other);
-                self.send_in(ctx, &mut rollouts, other, &second, &space, in_alert);
+                self.send(ctx, &mut rollouts, other, &second, &space, in_alert);
                 open.moved(ctx, &mut rollouts, &given_up, other, sp, &th);
             }
         }
@@ -710,18 +717,11 @@ impl CnResolver {
             .iter()
             .map(|&k| near_of(ctx, rollouts.steps(), k, sp))
             .collect();
-        // Their neighbours' paths, flown on the pool when there are enough to share.
+        // Their neighbours' paths, flown together.
         let mut all: Vec<usize> = nears.concat();
         all.sort_unstable();
         all.dedup();
-        rollouts.prefetch_from(
-            &all,
-            ctx.flights,
-            ctx.traffic,
-            |u| ctx.is_cooperative(u),
-            ctx.params,
-            NEAR_ON_POOL,
-        );
+        fly_paths(ctx, rollouts, &all);
         let weighed = {
             let flown: &Rollouts = rollouts;
             let one = |i: usize| weigh(ctx, flown, ranked[i], &nears[i], coin, sp);
@@ -775,21 +775,9 @@ impl CnResolver {
         (k, v)
     }
 
-    /// Logs key node `k` of `space` and flies its manoeuvre in the prediction.
+    /// Logs key node `k` of `space` (in a traffic alert or not, as `in_alert` says) and flies
+    /// its manoeuvre in the prediction.
     fn send(
-        &mut self,
-        ctx: &mut Decide<'_>,
-        rollouts: &mut Rollouts,
-        k: usize,
-        plan: &Verified,
-        space: &[usize],
-    ) {
-        let in_alert = ctx.network.in_alert(k);
-        self.send_in(ctx, rollouts, k, plan, space, in_alert);
-    }
-
-    /// [`Self::send`], whether `k` is in a traffic alert given.
-    fn send_in(
         &mut self,
         ctx: &mut Decide<'_>,
         rollouts: &mut Rollouts,

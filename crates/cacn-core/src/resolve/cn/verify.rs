@@ -587,7 +587,7 @@ type Misses = rustc_hash::FxHashMap<CommandKey, KeptMiss>;
 pub type KeptMiss = Vec<(u32, u32, Real)>;
 
 /// The miss of a command and the track at it, or a track found closer than the cap
-/// ([`Rollouts::miss_unless_closer`]).
+/// ([`Rollouts::miss_kept`]).
 pub type MissOrCloser = Result<(Real, Option<usize>), usize>;
 
 /// The most distances [`Rollouts`] keeps (16 bytes each: 64 MiB); past it the kept ones are
@@ -680,38 +680,20 @@ impl Rollouts {
         volume: ProtectedVolume,
         cap: Real,
     ) -> (Real, Option<usize>) {
-        match self.miss_unless_closer(k, key, path, near, volume, cap, None) {
-            Ok(miss) => miss,
-            Err(_) => unreachable!("without a stop, every distance is taken"),
-        }
-    }
-
-    /// [`Rollouts::miss`] when `path` keeps `cap` from all of `near`; otherwise `Err` with the
-    /// first track found closer, `hint` looked at first (the track that bound the last
-    /// command tried is the likeliest to bind this one). A command that does not keep the
-    /// separation is only needed whole when no command does, so most of the distances of the
-    /// commands tried are not taken. With `hint` `None`, every distance is taken.
-    #[allow(clippy::too_many_arguments)]
-    pub fn miss_unless_closer(
-        &mut self,
-        k: usize,
-        key: CommandKey,
-        path: &Path,
-        near: &[usize],
-        volume: ProtectedVolume,
-        cap: Real,
-        hint: Option<usize>,
-    ) -> MissOrCloser {
-        let (miss, fresh) = self.miss_kept(k, key, path, near, volume, cap, hint);
+        let (miss, fresh) = self.miss_kept(k, key, path, near, volume, cap, None);
         if let Some(fresh) = fresh {
             self.keep_miss(k, key, fresh);
         }
-        miss
+        miss.expect("without a hint every distance is taken")
     }
 
-    /// [`Rollouts::miss_unless_closer`] without keeping anything: the distances taken whole,
-    /// to be kept by [`Rollouts::keep_miss`], are handed back instead. Reads only, so the
-    /// candidates of a pass can be weighed side by side.
+    /// [`Rollouts::miss`] when `path` keeps `cap` from all of `near`; otherwise `Err` with the
+    /// first track found closer, `hint` looked at first (the track that bound the last command
+    /// tried is the likeliest to bind this one): a command that does not keep the separation is
+    /// needed whole only when no command does, so most of the distances of the commands tried
+    /// are not taken. With `hint` `None`, every distance is taken. Nothing is kept: the
+    /// distances taken whole are handed back, for [`Rollouts::keep_miss`]; it only reads, so
+    /// the candidates of a pass can be weighed side by side.
     #[allow(clippy::too_many_arguments)]
     pub fn miss_kept(
         &self,
@@ -1285,7 +1267,11 @@ mod tests {
             }
             let whole = fresh.miss(0, key, &path, &near, volume, cap);
             for _ in 0..2 {
-                match r.miss_unless_closer(0, key, &path, &near, volume, cap, Some(hint)) {
+                let (miss, fresh) = r.miss_kept(0, key, &path, &near, volume, cap, Some(hint));
+                if let Some(fresh) = fresh {
+                    r.keep_miss(0, key, fresh);
+                }
+                match miss {
                     Err(j) => {
                         proptest::prop_assert!(near.contains(&j));
                         let d = protected_distance(&path, r.get(j).expect("flown"), volume);
