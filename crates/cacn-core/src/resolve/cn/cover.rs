@@ -197,20 +197,21 @@ fn weigh(
     // Distances in the protected volume's metric; level changes in m·S.
     let zs = params.protected_volume();
     let sv = params.margin * params.separation_m;
-    let kept = std::cell::RefCell::new(Vec::new());
+    // The distances taken whole, handed back for the caller to keep.
+    let mut kept = Vec::new();
     // The miss of a candidate path: the least distance to any neighbour's (kept per pair
     // while neither path changes, Rollouts::miss_kept), stopped at the first track closer
     // than `sp` when there is a hint.
-    let miss_unless = |cmds: &[Command], path: &Path, hint: Option<usize>| {
+    let miss_unless = |kept: &mut Vec<_>, cmds: &[Command], path: &Path, hint: Option<usize>| {
         let key = command_key(cmds);
         let (miss, fresh) = rollouts.miss_kept(k, key, path, near, zs, sp, hint);
         if let Some(fresh) = fresh {
-            kept.borrow_mut().push((key, fresh));
+            kept.push((key, fresh));
         }
         miss
     };
-    let miss = |cmds: &[Command], path: &Path| {
-        miss_unless(cmds, path, None).expect("without a hint every distance is taken")
+    let miss = |kept: &mut Vec<_>, cmds: &[Command], path: &Path| {
+        miss_unless(kept, cmds, path, None).expect("without a hint every distance is taken")
     };
     // The 3-D miss, where the volume is a cylinder (for the sphere it is the miss itself).
     let miss_3d = |path: &Path, miss: Real| match zs {
@@ -314,7 +315,7 @@ fn weigh(
         let path = fly_command(&uav, &cmds, params, steps);
         // Any hint makes the search stop at the first track closer than `sp`.
         let hint = binding.or(near.first().copied());
-        match miss_unless(&cmds, &path, hint) {
+        match miss_unless(&mut kept, &cmds, &path, hint) {
             Ok((min_distance_m, closest)) => {
                 let d3 = miss_3d(&path, min_distance_m);
                 best = Some(Verified {
@@ -341,7 +342,7 @@ fn weigh(
             };
             let c = options[i];
             let cmds = [Command::Vertical(c)];
-            let (min_distance_m, closest) = miss(&cmds, &path);
+            let (min_distance_m, closest) = miss(&mut kept, &cmds, &path);
             let v = Verified {
                 vertical: c,
                 track_rad: None,
@@ -365,7 +366,7 @@ fn weigh(
                 Command::Vertical(vertical),
             ];
             let path = fly_command(&uav, &cmds, params, steps);
-            let (min_distance_m, closest) = miss(&cmds, &path);
+            let (min_distance_m, closest) = miss(&mut kept, &cmds, &path);
             let v = Verified {
                 vertical,
                 track_rad: Some(track),
@@ -379,7 +380,7 @@ fn weigh(
         }
         best = slot.expect("kept");
     }
-    (best, kept.into_inner())
+    (best, kept)
 }
 
 /// Whether the alert (a, b) is open: the two tracks, each flying its intent, pass closer than
